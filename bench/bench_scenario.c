@@ -15,6 +15,8 @@
 #include "subsim/sim.h"
 #include "subsim_io/scenario_io.h"
 
+#define BENCH_REPEATS 3 /* each configuration runs this many times; the fastest counts */
+
 static double now_s(void)
 {
     struct timespec ts;
@@ -89,10 +91,22 @@ int ss_bench_scenario(const char *path, const char *engine, int json)
     char msg[512] = "";
     for (int i = 0; i < 4; i++) {
         if (progress) fprintf(stderr, "bench scenario: %s ...\n", r[i].name);
-        r[i].sim = run_one(eng, r[i].sc, r[i].stop, &r[i].wall, &r[i].steps, &r[i].share, msg, sizeof msg);
-        if (r[i].sim < 0 || msg[0]) {
-            fprintf(stderr, "subsim bench scenario: %s\n", msg);
-            return 1;
+        /* best of BENCH_REPEATS by wall time: the machines are shared, and a run that was
+         * preempted says nothing about the code (the adapter share is that run's) */
+        for (int rep = 0; rep < BENCH_REPEATS; rep++) {
+            double wall = 0.0, share = 0.0;
+            long steps = 0;
+            const double sim = run_one(eng, r[i].sc, r[i].stop, &wall, &steps, &share, msg, sizeof msg);
+            if (sim < 0 || msg[0]) {
+                fprintf(stderr, "subsim bench scenario: %s\n", msg);
+                return 1;
+            }
+            if (rep == 0 || wall < r[i].wall) {
+                r[i].sim = sim;
+                r[i].wall = wall;
+                r[i].steps = steps;
+                r[i].share = share;
+            }
         }
     }
     const int *g = sc.boat.n_tanks > 0 ? sc.boat.tanks[0].tank.grid : NULL;
@@ -101,6 +115,7 @@ int ss_bench_scenario(const char *path, const char *engine, int json)
                               "integrator", sc.run.integrator == SS_INTEGRATOR_RK4 ? "rk4" : "adaptive");
         json_object_set_new(o, "scenario_grid", g ? json_pack("[i,i,i]", g[0], g[1], g[2]) : json_null());
         json_object_set_new(o, "paper_grid", json_pack("[i,i,i]", 50, 100, 100));
+        json_object_set_new(o, "repeats", json_integer(BENCH_REPEATS));
         for (int i = 0; i < 4; i++)
         {
             json_t *ri = json_pack("{s:f,s:f,s:I,s:f}", "sim_time_s", r[i].sim, "wall_time_s", r[i].wall,
@@ -128,6 +143,7 @@ int ss_bench_scenario(const char *path, const char *engine, int json)
         if (isfinite(r[i].share)) printf(", adapter %.1f %% of the step", 100.0 * r[i].share);
         printf("\n");
     }
+    printf("  (each the fastest of %d runs)\n", BENCH_REPEATS);
     printf("  targets: >= 50x real time with the scenario's grid; adapter < 10 %% of the step\n");
     return 0;
 }

@@ -522,6 +522,93 @@ static void test_nu_dot(void)
     }
 }
 
+/* The shared per-step helpers of both adapters: the mass target (a reused M_A gives bitwise
+ * the values of a fresh split), the step wrench (= engine wrench rotated to the engine world,
+ * history updated, non-finite refused), and the sampled timing (clock reads taken off,
+ * preemption outliers dropped). */
+static void test_step_helpers(void)
+{
+    ssError err = {0};
+    ssWorldFrame f = {2, 1, 0.0}; /* z up */
+    ssFrameMap map;
+    SS_CHECK_EQ_INT("map", SS_OK, ss_frame_map_init(&map, &f, 0.0, &err));
+    ssMassProps mp = sample_mp();
+    double ma[6][6];
+    sample_ma(ma, mp.mass, 5.0);
+    ssEngineMass a, b, c;
+    SS_CHECK_EQ_INT("target", SS_OK, ss_adapter_mass_target(&map, &mp, SS_CONST_M6(ma), SS_ADDED_MASS_SPLIT, 1.0, NULL, &a, &err));
+    SS_CHECK("unchanged: same inputs", ss_adapter_mass_unchanged(&a, &mp, SS_CONST_M6(ma), 1.0));
+    SS_CHECK("changed: other scale", !ss_adapter_mass_unchanged(&a, &mp, SS_CONST_M6(ma), 1.5));
+    ssMassProps mp2 = mp;
+    mp2.mass *= 0.97;
+    mp2.com[0] += 0.013;
+    mp2.inertia[0][1] = mp2.inertia[1][0] = mp2.inertia[0][1] + 0.002;
+    SS_CHECK("changed: other mass", !ss_adapter_mass_unchanged(&a, &mp2, SS_CONST_M6(ma), 1.0));
+    SS_CHECK_EQ_INT("target reused", SS_OK, ss_adapter_mass_target(&map, &mp2, SS_CONST_M6(ma), SS_ADDED_MASS_SPLIT, 1.0, &a, &b, &err));
+    SS_CHECK_EQ_INT("target fresh", SS_OK, ss_adapter_mass_target(&map, &mp2, SS_CONST_M6(ma), SS_ADDED_MASS_SPLIT, 1.0, NULL, &c, &err));
+    SS_CHECK("reused M_A: bitwise the fresh split", memcmp(&b.split, &c.split, sizeof b.split) == 0);
+    SS_CHECK("reused M_A: bitwise the fresh tensor", memcmp(b.inertia_b, c.inertia_b, sizeof b.inertia_b) == 0);
+    ssAddedMassSplit ref;
+    ss_added_mass_split(&mp2, SS_CONST_M6(ma), SS_ADDED_MASS_SPLIT, 1.0, &ref, &err);
+    SS_CHECK("target split = ss_added_mass_split", memcmp(&ref, &c.split, sizeof ref) == 0);
+    double ma_bad[6][6];
+    memcpy(ma_bad, ma, sizeof ma);
+    ma_bad[0][4] += 1.0; /* not symmetric: a new M_A is validated again */
+    SS_CHECK_EQ_INT("new M_A validated", SS_ERR_INVALID, ss_adapter_mass_target(&map, &mp2, SS_CONST_M6(ma_bad), SS_ADDED_MASS_SPLIT, 1.0, &a, &b, &err));
+
+    /* the step wrench */
+    static ssLoads L;
+    memset(&L, 0, sizeof L);
+    L.mass = mp2;
+    memcpy(L.ma, ma, sizeof ma);
+    for (int i = 0; i < 6; i++) L.tau_ext[i] = 50.0 * urand();
+    double x[13];
+    random_state(x);
+    x[10] = x[11] = x[12] = 0.0; /* no rotation: the surge acceleration below is exactly 10 */
+    ssAdapterHistory h;
+    memset(&h, 0, sizeof h);
+    double nd[6], F[3], T[3];
+    SS_CHECK_EQ_INT("wrench", SS_OK, ss_adapter_step_wrench(&map, &L, &c.split, x, NULL, 1e-3, 0.0, &h, nd, F, T, &err));
+    double fb[3], tb[3], R[3][3], fn[3], tn[3], fe[3], te[3], zero[6] = {0};
+    ss_adapter_engine_wrench(&L, &c.split, x + 7, zero, fb, tb);
+    ss_quat_to_matrix(x + 3, R);
+    for (int i = 0; i < 3; i++) {
+        fn[i] = R[i][0] * fb[0] + R[i][1] * fb[1] + R[i][2] * fb[2];
+        tn[i] = R[i][0] * tb[0] + R[i][1] * tb[1] + R[i][2] * tb[2];
+    }
+    ss_frame_vec_from_ned(&map, fn, fe);
+    ss_frame_vec_from_ned(&map, tn, te);
+    for (int i = 0; i < 3; i++) {
+        SS_CHECK_NEAR("step wrench force = rotated engine wrench", fe[i], F[i], 1e-12 * (1.0 + fabs(fe[i])));
+        SS_CHECK_NEAR("step wrench torque = rotated engine wrench", te[i], T[i], 1e-12 * (1.0 + fabs(te[i])));
+        SS_CHECK_NEAR("no history: zero acceleration", 0.0, nd[i], 0.0);
+    }
+    SS_CHECK("history recorded", h.have_prev && h.dt_prev == 1e-3);
+    double x2[13];
+    memcpy(x2, x, sizeof x);
+    x2[7] += 0.01; /* surge up by 0.01 m/s in 1 ms: ~10 m/s^2 */
+    SS_CHECK_EQ_INT("wrench 2", SS_OK, ss_adapter_step_wrench(&map, &L, &c.split, x2, NULL, 1e-3, 1e-3, &h, nd, F, T, &err));
+    SS_CHECK_NEAR("backward-difference surge acceleration", 10.0, nd[0], 1e-9);
+    SS_CHECK_NEAR("backward-difference sway acceleration", 0.0, nd[1], 1e-9);
+    ssAdapterHistory h_before = h;
+    L.tau_ext[2] = NAN;
+    SS_CHECK_EQ_INT("non-finite wrench refused", SS_ERR_NUMERIC, ss_adapter_step_wrench(&map, &L, &c.split, x2, NULL, 1e-3, 2e-3, &h, nd, F, T, &err));
+    SS_CHECK("message names the wrench", strstr(err.message, "not finite") != NULL);
+    SS_CHECK("history unchanged on error", memcmp(&h, &h_before, sizeof h) == 0);
+
+    /* sampled timing: 100 timed steps of 1 us (0.6 us load path) with 30 ns clock reads, one
+     * preempted by 5 ms; 700 steps in all */
+    ssAdapterTiming tm;
+    memset(&tm, 0, sizeof tm);
+    tm.clock_read = 30e-9;
+    for (int i = 0; i < 100; i++) ss_adapter_timing_add(&tm, (i == 50 ? 5e-3 : 0.0) + 1e-6, 0.6e-6);
+    double ad = 0.0, mo = 0.0;
+    ss_adapter_timing_estimate(&tm, 700, &ad, &mo);
+    SS_CHECK_EQ_INT("preempted sample dropped", 1, tm.own_dropped);
+    SS_CHECK_NEAR("load path estimate, s", 700 * 0.6e-6, mo, 1e-12);
+    SS_CHECK_NEAR("adapter estimate: own cost 0.34 us per step, s", 700 * (0.6e-6 + 0.34e-6), ad, 1e-12);
+}
+
 int main(void)
 {
     test_frames_roundtrip();
@@ -531,5 +618,6 @@ int main(void)
     test_split();
     test_wrench();
     test_nu_dot();
+    test_step_helpers();
     return ss_test_finish("adapter");
 }

@@ -350,9 +350,11 @@ static void sym3_eigenvalues(const double A[3][3], double e[3])
 
 /* ---- added-mass split ---------------------------------------------------------------------- */
 
-ssStatus ss_added_mass_split(const ssMassProps *mp, const double ma[6][6],
-                             ssAddedMassScheme scheme, double scale, ssAddedMassSplit *out,
-                             ssError *err)
+/* known_lin_eig: NULL, or the eigenvalues of ma's linear block from an earlier split of this
+ * very ma (which was then validated): skips the M_A checks and the eigenvalues. */
+static ssStatus split_impl(const ssMassProps *mp, const double ma[6][6], ssAddedMassScheme scheme,
+                           double scale, const double *known_lin_eig, ssAddedMassSplit *out,
+                           ssError *err)
 {
     ssStatus st = ss_massprops_check(mp, "boat", err);
     if (st != SS_OK) return st;
@@ -364,7 +366,7 @@ ssStatus ss_added_mass_split(const ssMassProps *mp, const double ma[6][6],
         return ss_error_set(err, SS_ERR_INVALID, "added_mass.scale",
                             "added-mass engine scale %g: expected a finite factor > 0", scale);
     double ma_max = 0.0;
-    for (int i = 0; i < 6; i++)
+    for (int i = 0; i < 6 && !known_lin_eig; i++)
         for (int j = 0; j < 6; j++) {
             if (!isfinite(ma[i][j]))
                 return ss_error_set(err, SS_ERR_INVALID, "added_mass",
@@ -372,7 +374,7 @@ ssStatus ss_added_mass_split(const ssMassProps *mp, const double ma[6][6],
                                     i, j, ma[i][j]);
             if (fabs(ma[i][j]) > ma_max) ma_max = fabs(ma[i][j]);
         }
-    for (int i = 0; i < 6; i++)
+    for (int i = 0; i < 6 && !known_lin_eig; i++)
         for (int j = i + 1; j < 6; j++)
             if (fabs(ma[i][j] - ma[j][i]) > 1e-9 * ma_max)
                 return ss_error_set(err, SS_ERR_INVALID, "added_mass",
@@ -416,10 +418,14 @@ ssStatus ss_added_mass_split(const ssMassProps *mp, const double ma[6][6],
             double v = 0.5 * (StAS_B[i][j] + bts + StAS_B[j][i] + btsj) + 0.5 * (ma[3 + i][3 + j] + ma[3 + j][3 + i]);
             out->ma_g[3 + i][3 + j] = out->ma_g[3 + j][3 + i] = v;
         }
-    double lin[3][3];
-    for (int i = 0; i < 3; i++)
-        for (int j = 0; j < 3; j++) lin[i][j] = out->ma_g[i][j];
-    sym3_eigenvalues(SS_CM3(lin), out->lin_eig);
+    if (known_lin_eig) { /* the linear block does not depend on the COM */
+        for (int i = 0; i < 3; i++) out->lin_eig[i] = known_lin_eig[i];
+    } else {
+        double lin[3][3];
+        for (int i = 0; i < 3; i++)
+            for (int j = 0; j < 3; j++) lin[i][j] = out->ma_g[i][j];
+        sym3_eigenvalues(SS_CM3(lin), out->lin_eig);
+    }
     if (scheme == SS_ADDED_MASS_SPLIT) {
         out->alpha = 0.5 * (out->lin_eig[0] + out->lin_eig[2]);
         for (int i = 0; i < 3; i++)
@@ -449,6 +455,45 @@ ssStatus ss_added_mass_split(const ssMassProps *mp, const double ma[6][6],
         for (int j = 0; j < 3; j++) eng.inertia[i][j] = out->engine_inertia[i][j];
     }
     return ss_massprops_check(&eng, "engine", err);
+}
+
+ssStatus ss_added_mass_split(const ssMassProps *mp, const double ma[6][6],
+                             ssAddedMassScheme scheme, double scale, ssAddedMassSplit *out,
+                             ssError *err)
+{
+    return split_impl(mp, ma, scheme, scale, NULL, out, err);
+}
+
+ssStatus ss_adapter_mass_target(const ssFrameMap *map, const ssMassProps *mp,
+                                const double ma[6][6], ssAddedMassScheme scheme, double scale,
+                                const ssEngineMass *prev, ssEngineMass *out, ssError *err)
+{
+    if (!map || !mp || !ma || !out)
+        return ss_error_set(err, SS_ERR_INVALID, "mass_target", "NULL argument");
+    const int reuse = prev && prev->valid && prev->split.scheme == scheme &&
+                      memcmp(ma, prev->ma, sizeof prev->ma) == 0;
+    ssStatus st = split_impl(mp, ma, scheme, scale, reuse ? prev->split.lin_eig : NULL,
+                             &out->split, err);
+    if (st != SS_OK) return st;
+    double Ib[3][3];
+    ss_frame_tensor_from_frd(map, SS_CM3(out->split.engine_inertia), Ib);
+    for (int i = 0; i < 3; i++) {
+        out->inertia_b[i][i] = Ib[i][i];
+        for (int j = i + 1; j < 3; j++)
+            out->inertia_b[i][j] = out->inertia_b[j][i] = 0.5 * (Ib[i][j] + Ib[j][i]);
+    }
+    ss_frame_vec_from_ned(map, mp->com, out->com_b); /* FRD -> engine body axes */
+    memcpy(out->ma, ma, sizeof out->ma);
+    out->mass = *mp;
+    out->valid = 1;
+    return SS_OK;
+}
+
+int ss_adapter_mass_unchanged(const ssEngineMass *cur, const ssMassProps *mp,
+                              const double ma[6][6], double scale)
+{
+    return cur && cur->valid && cur->split.scale == scale &&
+           memcmp(mp, &cur->mass, sizeof *mp) == 0 && memcmp(ma, cur->ma, sizeof cur->ma) == 0;
 }
 
 /* Eigenvalues (ascending) of L^-1 M_res L^-T, L L^T = M_E = diag(m_E 1, I_E); they are mu - 1,
@@ -557,4 +602,76 @@ void ss_adapter_nu_dot(const double R[3][3], const double nu[6], const double v_
     ss_v3_cross(nu + 3, nu, wxv);
     for (int i = 0; i < 3; i++) nudot[i] = ab[i] - wxv[i];
     ss_m3_tmulv(R, al, nudot + 3);
+}
+
+/* ---- one engine step ----------------------------------------------------------------------- */
+
+ssStatus ss_adapter_step_wrench(const ssFrameMap *map, const ssLoads *L, const ssAddedMassSplit *s,
+                                const double x[13], const double *nudot_predicted, double dt,
+                                double t, ssAdapterHistory *h, double nudot[6], double force_w[3],
+                                double torque_w[3], ssError *err)
+{
+    double R[3][3], v_ned[3], w_ned[3], nd[6];
+    ss_quat_to_matrix(x + 3, R);
+    for (int i = 0; i < 3; i++) {
+        v_ned[i] = R[i][0] * x[7] + R[i][1] * x[8] + R[i][2] * x[9];
+        w_ned[i] = R[i][0] * x[10] + R[i][1] * x[11] + R[i][2] * x[12];
+    }
+    if (nudot_predicted)
+        memcpy(nd, nudot_predicted, sizeof nd);
+    else if (h->have_prev)
+        ss_adapter_nu_dot(SS_CM3(R), x + 7, h->v_prev, h->w_prev, v_ned, w_ned, h->dt_prev, nd);
+    else
+        memset(nd, 0, sizeof nd);
+    double f_frd[3], t_frd[3], f_ned[3], t_ned[3];
+    ss_adapter_engine_wrench(L, s, x + 7, nd, f_frd, t_frd);
+    ss_m3_mulv(SS_CM3(R), f_frd, f_ned);
+    ss_m3_mulv(SS_CM3(R), t_frd, t_ned);
+    ss_frame_vec_from_ned(map, f_ned, force_w);
+    ss_frame_vec_from_ned(map, t_ned, torque_w);
+    for (int i = 0; i < 3; i++)
+        if (!isfinite(force_w[i]) || !isfinite(torque_w[i]))
+            return ss_error_set(err, SS_ERR_NUMERIC, "loads",
+                                "the wrench for the engine is not finite (force %g %g %g N, "
+                                "torque %g %g %g N m) at t = %.6f s", force_w[0], force_w[1],
+                                force_w[2], torque_w[0], torque_w[1], torque_w[2], t);
+    memcpy(h->v_prev, v_ned, sizeof v_ned);
+    memcpy(h->w_prev, w_ned, sizeof w_ned);
+    h->dt_prev = dt;
+    h->have_prev = 1;
+    if (nudot) memcpy(nudot, nd, sizeof nd);
+    return SS_OK;
+}
+
+double ss_adapter_rho_check(const ssAddedMassSplit *s, double max_rho, int balance, double scale,
+                            double *rho_max, long *exceeded)
+{
+    const double rho = ss_added_mass_spectral_radius(s);
+    if (rho > *rho_max) *rho_max = rho;
+    if (!(rho < max_rho)) (*exceeded)++;
+    return balance ? ss_added_mass_balance_scale(s, NULL) : scale;
+}
+
+void ss_adapter_timing_add(ssAdapterTiming *t, double whole_s, double model_s)
+{
+    t->timed++;
+    t->model_sum += model_s;
+    double own = whole_s - model_s - 2.0 * t->clock_read;
+    if (own < 0.0) own = 0.0;
+    if (t->own_kept >= 8 && own > 20.0 * t->own_sum / (double)t->own_kept) {
+        t->own_dropped++;
+        return;
+    }
+    t->own_kept++;
+    t->own_sum += own;
+}
+
+void ss_adapter_timing_estimate(const ssAdapterTiming *t, long steps, double *adapter_s,
+                                double *model_s)
+{
+    *adapter_s = *model_s = 0.0;
+    if (t->timed <= 0) return;
+    *model_s = (double)steps * t->model_sum / (double)t->timed;
+    const double own = t->own_kept > 0 ? (double)steps * t->own_sum / (double)t->own_kept : 0.0;
+    *adapter_s = *model_s + own;
 }

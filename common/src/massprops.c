@@ -38,10 +38,24 @@ void ss_massprops_inertia_about(const ssMassProps *mp, const double p[3], double
     add_point(I, mp->mass, d);
 }
 
-/* Checks one part; name like "parts[3]". */
-static ssStatus check_part(const ssMassProps *p, const char *name, ssError *err)
+/* Checks one part, named base[index] (or base alone when index < 0). The name is formatted
+ * only on failure: this runs for every tank at every load evaluation. */
+static ssStatus check_part(const ssMassProps *p, const char *base, int index, ssError *err)
 {
-    char field[64];
+    char name[32], field[64];
+    int bad = !p;
+    if (p) {
+        bad = !isfinite(p->mass) || p->mass < 0.0;
+        for (int k = 0; k < 3 && !bad; ++k) bad = !isfinite(p->com[k]);
+        for (int i = 0; i < 3 && !bad; ++i)
+            for (int j = 0; j < 3 && !bad; ++j) bad = !isfinite(p->inertia[i][j]);
+    }
+    if (!bad)
+        return SS_OK;
+    if (index >= 0)
+        snprintf(name, sizeof name, "%s[%d]", base, index);
+    else
+        snprintf(name, sizeof name, "%s", base);
     if (!p)
         return ss_error_set(err, SS_ERR_INVALID, name, "%s is NULL", name);
     if (!isfinite(p->mass) || p->mass < 0.0) {
@@ -75,9 +89,7 @@ ssStatus ss_massprops_combine(const ssMassProps *parts, int n, ssMassProps *out,
         return ss_error_set(err, SS_ERR_INVALID, "parts", "parts is NULL with n = %d", n);
     double m = 0.0, s[3] = {0.0, 0.0, 0.0};
     for (int i = 0; i < n; ++i) {
-        char name[32];
-        snprintf(name, sizeof name, "parts[%d]", i);
-        ssStatus st = check_part(&parts[i], name, err);
+        ssStatus st = check_part(&parts[i], "parts", i, err);
         if (st != SS_OK)
             return st;
         m += parts[i].mass;
@@ -142,7 +154,7 @@ ssStatus ss_compose_boat(const ssMassProps *dry, int n_tanks, const ssMassProps 
                         (int)cond);
     if (n_tanks < 0)
         return ss_error_set(err, SS_ERR_INVALID, "n_tanks", "n_tanks = %d: must be >= 0", n_tanks);
-    ssStatus st = check_part(dry, "dry", err);
+    ssStatus st = check_part(dry, "dry", -1, err);
     if (st != SS_OK)
         return st;
     if (n_tanks > 0 && !water_now)
@@ -157,13 +169,10 @@ ssStatus ss_compose_boat(const ssMassProps *dry, int n_tanks, const ssMassProps 
                             "tank_centre is NULL: condition 1 needs the tank centres");
     }
     for (int i = 0; i < n_tanks; ++i) {
-        char name[32];
-        snprintf(name, sizeof name, "water_now[%d]", i);
-        if ((st = check_part(&water_now[i], name, err)) != SS_OK)
+        if ((st = check_part(&water_now[i], "water_now", i, err)) != SS_OK)
             return st;
         if (cond == SS_CONDITION_WEIGHT_ONLY) {
-            snprintf(name, sizeof name, "water_full[%d]", i);
-            if ((st = check_part(&water_full[i], name, err)) != SS_OK)
+            if ((st = check_part(&water_full[i], "water_full", i, err)) != SS_OK)
                 return st;
             for (int k = 0; k < 3; ++k)
                 if (!isfinite(tank_centre[i][k])) {

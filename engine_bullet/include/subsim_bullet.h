@@ -189,8 +189,13 @@ typedef struct ssBulletStats {
     double com_shift_max;              /**< largest COM move in one push, m */
     double axes_turn_max;              /**< largest principal-frame turn in one push, rad */
     double adapter_time;               /**< wall time of the adapter's substep work, s (load
-                                            path included) */
-    double model_time;                 /**< of which inside ss_model_derivs (the load path), s */
+                                            path included): an estimate from sampled
+                                            substeps (SS_ADAPTER_TIMING_STRIDE in
+                                            subsim/adapter.h) scaled to all of them */
+    double model_time;                 /**< of which inside ss_model_derivs (the load path), s,
+                                            estimated the same way */
+    long timed_steps;                  /**< substeps whose wall time (whole or load path) was
+                                            measured */
 } ssBulletStats;
 void ss_bullet_sub_stats(const ssBulletSub *sub, ssBulletStats *out);
 

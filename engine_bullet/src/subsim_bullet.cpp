@@ -66,16 +66,14 @@ struct ssBulletSub {
     double t;
     double x[SS_MAX_STATE];
     ssLoads loads;
-    ssMassProps mass;
-    ssAddedMassSplit split;
+    ssEngineMass em; /* what the body holds now: true mass properties (FRD), M_A (about O), the
+                        split, the engine tensor in engine body axes; em.valid once pushed */
     double am_scale;
-    double inertia_b[3][3];
     double diag[3];
-    int mass_set;
-    double ma_in[6][6];
-    int have_prev;
-    double v_prev[3], w_prev[3], dt_prev;
+    ssAdapterHistory hist; /* last substep's velocities, for the residual's acceleration */
     double nudot[6];
+    ssAdapterTiming timing; /* sampled wall time of the substeps (subsim/adapter.h) */
+    double model_dt;        /* load-path wall time of the substep being timed, s */
     double force_w[3], torque_w[3];
     double dt_last; /* the last substep, s */
     ssBulletStats stats;
@@ -304,7 +302,7 @@ static ssStatus body_state(const ssBulletSub *s, double *x, ssError *err)
     ssStatus st = check_body(&eb, s->t, err);
     if (st != SS_OK) return st;
     for (int i = 13; i < s->nstate; i++) x[i] = s->x[i];
-    ss_frame_state_from_engine(&s->map, &eb, s->mass.com, x);
+    ss_frame_state_from_engine(&s->map, &eb, s->em.mass.com, x);
     return SS_OK;
 }
 
@@ -319,17 +317,12 @@ static void update_children(ssBulletSub *s)
 
 static ssStatus push_mass(ssBulletSub *s, const ssMassProps *mp, const double ma[6][6], ssError *err)
 {
-    if (s->mass_set && s->split.scale == s->am_scale && std::memcmp(mp, &s->mass, sizeof *mp) == 0 &&
-        std::memcmp(ma, s->ma_in, sizeof s->ma_in) == 0)
-        return SS_OK;
-    ssAddedMassSplit sp;
-    ssStatus st = ss_added_mass_split(mp, ma, s->def.added_mass, s->am_scale, &sp, err);
+    if (ss_adapter_mass_unchanged(&s->em, mp, ma, s->am_scale)) return SS_OK;
+    ssEngineMass nm;
+    ssStatus st = ss_adapter_mass_target(&s->map, mp, ma, s->def.added_mass, s->am_scale, &s->em, &nm, err);
     if (st != SS_OK) return st;
-    double Ib[3][3], cb[3];
-    ss_frame_tensor_from_frd(&s->map, SS_CONST_M3(sp.engine_inertia), Ib);
-    for (int i = 0; i < 3; i++)
-        for (int j = i + 1; j < 3; j++) Ib[i][j] = Ib[j][i] = 0.5 * (Ib[i][j] + Ib[j][i]);
-    ss_frame_vec_from_ned(&s->map, mp->com, cb);
+    const double(*Ib)[3] = nm.inertia_b;
+    const double *cb = nm.com_b;
     /* principal frame relative to the previous one: continuous through eigenvalue crossings */
     btMatrix3x3 I(Ib[0][0], Ib[0][1], Ib[0][2], Ib[1][0], Ib[1][1], Ib[1][2], Ib[2][0], Ib[2][1], Ib[2][2]);
     btMatrix3x3 M = s->Q.transpose() * I * s->Q, rot;
@@ -351,7 +344,7 @@ static ssStatus push_mass(ssBulletSub *s, const ssMassProps *mp, const double ma
     double shift = (cn - s->c).length();
     s->Q = Qn;
     s->c = cn;
-    s->body->setMassProps(sp.engine_mass, dg);
+    s->body->setMassProps(nm.split.engine_mass, dg);
     s->body->setCenterOfMassTransform(Twb);
     s->body->updateInertiaTensor();
     s->body->setLinearVelocity(vn);
@@ -359,13 +352,9 @@ static ssStatus push_mass(ssBulletSub *s, const ssMassProps *mp, const double ma
     if (s->body->getBroadphaseHandle()) s->world->updateSingleAabb(s->body);
     s->body->activate(true);
     if (shift > s->stats.com_shift_max) s->stats.com_shift_max = shift;
-    if (s->mass_set && turn > s->stats.axes_turn_max) s->stats.axes_turn_max = turn;
-    s->mass = *mp;
-    std::memcpy(s->ma_in, ma, sizeof s->ma_in);
-    s->split = sp;
-    std::memcpy(s->inertia_b, Ib, sizeof Ib);
+    if (s->em.valid && turn > s->stats.axes_turn_max) s->stats.axes_turn_max = turn;
+    s->em = nm;
     put3(dg, s->diag);
-    s->mass_set = 1;
     return SS_OK;
 }
 
@@ -445,7 +434,21 @@ static ssStatus build_shapes(ssBulletSub *s, ssError *err)
 
 /* ---- the substep ---------------------------------------------------------------------------- */
 
-static ssStatus substep(ssBulletSub *s, double dt, ssError *err)
+/* cost of one steady_clock::now(), s: the fastest of a few runs of back-to-back reads */
+static double clock_read_cost()
+{
+    double best = HUGE_VAL;
+    for (int trial = 0; trial < 4; trial++) {
+        const auto a = std::chrono::steady_clock::now();
+        auto b = a;
+        for (int i = 0; i < 64; i++) b = std::chrono::steady_clock::now();
+        const double c = std::chrono::duration<double>(b - a).count() / 64.0;
+        if (c < best) best = c;
+    }
+    return best;
+}
+
+static ssStatus substep(ssBulletSub *s, double dt, bool timed, ssError *err)
 {
     s->body->clearForces();
     if (!(std::isfinite(dt) && dt > 0.0))
@@ -453,54 +456,30 @@ static ssStatus substep(ssBulletSub *s, double dt, ssError *err)
     double x[SS_MAX_STATE], dx[SS_MAX_STATE];
     ssStatus st = body_state(s, x, err);
     if (st != SS_OK) return st;
-    auto t0 = std::chrono::steady_clock::now();
+    std::chrono::steady_clock::time_point t0;
+    if (timed) t0 = std::chrono::steady_clock::now();
     st = ss_model_derivs(s->model, &s->work, s->t, x, dx, &s->loads, err);
-    s->stats.model_time += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (timed) s->model_dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (st != SS_OK) return st;
     st = push_mass(s, &s->loads.mass, SS_CONST_M6(s->loads.ma), err);
     if (st != SS_OK) return st;
-    double R[3][3], v_ned[3], w_ned[3];
-    ss_quat_to_matrix(x + 3, R);
-    for (int i = 0; i < 3; i++) {
-        v_ned[i] = R[i][0] * x[7] + R[i][1] * x[8] + R[i][2] * x[9];
-        w_ned[i] = R[i][0] * x[10] + R[i][1] * x[11] + R[i][2] * x[12];
-    }
-    if (s->def.accel == SS_BULLET_ACCEL_PREDICTED)
-        std::memcpy(s->nudot, dx + 7, sizeof s->nudot);
-    else if (s->have_prev)
-        ss_adapter_nu_dot(SS_CONST_M3(R), x + 7, s->v_prev, s->w_prev, v_ned, w_ned, s->dt_prev, s->nudot);
-    else
-        std::memset(s->nudot, 0, sizeof s->nudot);
-    double f_frd[3], t_frd[3], f_ned[3], t_ned[3];
-    ss_adapter_engine_wrench(&s->loads, &s->split, x + 7, s->nudot, f_frd, t_frd);
-    for (int i = 0; i < 3; i++) {
-        f_ned[i] = R[i][0] * f_frd[0] + R[i][1] * f_frd[1] + R[i][2] * f_frd[2];
-        t_ned[i] = R[i][0] * t_frd[0] + R[i][1] * t_frd[1] + R[i][2] * t_frd[2];
-    }
-    ss_frame_vec_from_ned(&s->map, f_ned, s->force_w);
-    ss_frame_vec_from_ned(&s->map, t_ned, s->torque_w);
-    for (int i = 0; i < 3; i++)
-        if (!std::isfinite(s->force_w[i]) || !std::isfinite(s->torque_w[i]))
-            return ss_error_set(err, SS_ERR_NUMERIC, "loads", "the wrench for Bullet is not finite (force %g %g %g N, torque %g %g %g N m) at t = %.6f s",
-                        s->force_w[0], s->force_w[1], s->force_w[2], s->torque_w[0], s->torque_w[1], s->torque_w[2], s->t);
+    st = ss_adapter_step_wrench(&s->map, &s->loads, &s->em.split, x,
+                                s->def.accel == SS_BULLET_ACCEL_PREDICTED ? dx + 7 : nullptr, dt,
+                                s->t, &s->hist, s->nudot, s->force_w, s->torque_w, err);
+    if (st != SS_OK) return st;
     s->body->applyCentralForce(v3(s->force_w));
     s->body->applyTorque(v3(s->torque_w));
-    std::memcpy(s->v_prev, v_ned, sizeof v_ned);
-    std::memcpy(s->w_prev, w_ned, sizeof w_ned);
-    s->dt_prev = dt;
-    s->have_prev = 1;
     s->dt_last = dt;
     for (int i = 13; i < s->nstate; i++) s->x[i] = x[i] + dt * dx[i];
     s->t += dt;
     s->stats.steps++;
     if (s->def.rho_check_interval > 0 && s->stats.steps % s->def.rho_check_interval == 0) {
-        double rho = ss_added_mass_spectral_radius(&s->split);
-        if (rho > s->stats.spectral_radius_max) s->stats.spectral_radius_max = rho;
-        if (!(rho < s->def.max_spectral_radius)) s->stats.spectral_radius_exceeded++;
-        if (s->def.balance_added_mass) {
-            s->am_scale = ss_added_mass_balance_scale(&s->split, nullptr);
-            s->stats.added_mass_scale = s->am_scale;
-        }
+        /* a re-balanced scale takes effect at the next push */
+        s->am_scale = ss_adapter_rho_check(&s->em.split, s->def.max_spectral_radius,
+                                           s->def.balance_added_mass, s->am_scale,
+                                           &s->stats.spectral_radius_max,
+                                           &s->stats.spectral_radius_exceeded);
+        s->stats.added_mass_scale = s->am_scale;
     }
     return SS_OK;
 }
@@ -519,10 +498,16 @@ static void dispatch(btDynamicsWorld *w, btScalar dt)
             s->body->clearForces();
             continue;
         }
-        auto t0 = std::chrono::steady_clock::now();
-        s->err_status = substep(s, dt, &s->err);
+        /* sampled timing (subsim/adapter.h, SS_ADAPTER_TIMING_STRIDE) */
+        if (s->stats.steps % SS_ADAPTER_TIMING_STRIDE != 0) {
+            s->err_status = substep(s, dt, false, &s->err);
+        } else {
+            auto t0 = std::chrono::steady_clock::now();
+            s->err_status = substep(s, dt, true, &s->err);
+            ss_adapter_timing_add(&s->timing, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), s->model_dt);
+            s->stats.timed_steps++;
+        }
         if (s->err_status != SS_OK) s->body->clearForces();
-        s->stats.adapter_time += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     }
 }
 
@@ -618,6 +603,7 @@ extern "C" ssBulletSub *ss_bullet_sub_create(void *world, const ssModel *model, 
         goto bad;
     }
     s->body->setUserPointer(s);
+    s->timing.clock_read = clock_read_cost();
     /* keep the default gyroscopic flag, add ours: world gravity never acts on the hull */
     s->body->setFlags(s->body->getFlags() | BT_DISABLE_WORLD_GRAVITY);
     s->body->setGravity(btVector3(0, 0, 0));
@@ -625,7 +611,7 @@ extern "C" ssBulletSub *ss_bullet_sub_create(void *world, const ssModel *model, 
     if (def.hull_shape == SS_BULLET_HULL_NONE)
         s->body->setCollisionFlags(s->body->getCollisionFlags() | btCollisionObject::CF_NO_CONTACT_RESPONSE);
     /* pose at the initial state with the body frame at the initial COM, then the first push */
-    s->mass = s->loads.mass;
+    s->em.mass = s->loads.mass;
     {
         double cb[3];
         ss_frame_vec_from_ned(&s->map, s->loads.mass.com, cb);
@@ -633,7 +619,7 @@ extern "C" ssBulletSub *ss_bullet_sub_create(void *world, const ssModel *model, 
         update_children(s);
     }
     ss_model_initial_state(model, x0);
-    ss_frame_state_to_engine(&s->map, x0, s->mass.com, &eb);
+    ss_frame_state_to_engine(&s->map, x0, s->em.mass.com, &eb);
     write_body(s, &eb);
     if (push_mass(s, &s->loads.mass, SS_CONST_M6(s->loads.ma), err) != SS_OK) goto bad;
     s->world->addRigidBody(s->body, def.collision_group, def.collision_mask);
@@ -676,7 +662,7 @@ extern "C" void ss_bullet_sub_clear_error(ssBulletSub *s)
 {
     if (s) {
         s->err_status = SS_OK;
-        s->have_prev = 0;
+        s->hist.have_prev = 0;
     }
 }
 
@@ -694,10 +680,10 @@ extern "C" ssStatus ss_bullet_sub_set_state(ssBulletSub *s, const double *x, ssE
     double qn = std::sqrt(x[3] * x[3] + x[4] * x[4] + x[5] * x[5] + x[6] * x[6]);
     if (!(qn > 1e-9)) return ss_error_set(err, SS_ERR_INVALID, "state.quaternion", "the attitude quaternion has norm %g: expected a unit quaternion", qn);
     ssEngineBody eb;
-    ss_frame_state_to_engine(&s->map, x, s->mass.com, &eb);
+    ss_frame_state_to_engine(&s->map, x, s->em.mass.com, &eb);
     write_body(s, &eb);
     for (int i = 13; i < s->nstate; i++) s->x[i] = x[i];
-    s->have_prev = 0;
+    s->hist.have_prev = 0;
     return SS_OK;
 }
 
@@ -732,7 +718,7 @@ extern "C" ssStatus ss_bullet_sub_set_mass(ssBulletSub *s, const ssMassProps *mp
 
 extern "C" void ss_bullet_sub_reset_history(ssBulletSub *s)
 {
-    if (s) s->have_prev = 0;
+    if (s) s->hist.have_prev = 0;
 }
 
 extern "C" void *ss_bullet_sub_body(const ssBulletSub *s) { return s ? static_cast<void *>(s->body) : nullptr; }
@@ -756,9 +742,9 @@ extern "C" void ss_bullet_sub_applied(const ssBulletSub *s, ssBulletApplied *o)
 {
     std::memset(o, 0, sizeof *o);
     if (!s) return;
-    o->mass = s->mass;
-    o->split = s->split;
-    std::memcpy(o->engine_inertia_b, s->inertia_b, sizeof s->inertia_b);
+    o->mass = s->em.mass;
+    o->split = s->em.split;
+    std::memcpy(o->engine_inertia_b, s->em.inertia_b, sizeof s->em.inertia_b);
     for (int i = 0; i < 3; i++)
         for (int j = 0; j < 3; j++) o->principal[i][j] = s->Q[i][j];
     std::memcpy(o->diag, s->diag, sizeof s->diag);
@@ -776,8 +762,13 @@ extern "C" void ss_bullet_sub_applied(const ssBulletSub *s, ssBulletApplied *o)
 
 extern "C" void ss_bullet_sub_stats(const ssBulletSub *s, ssBulletStats *o)
 {
-    if (s) *o = s->stats;
-    else std::memset(o, 0, sizeof *o);
+    if (!s) {
+        std::memset(o, 0, sizeof *o);
+        return;
+    }
+    *o = s->stats;
+    /* the timed substeps stand for all of them */
+    ss_adapter_timing_estimate(&s->timing, s->stats.steps, &o->adapter_time, &o->model_time);
 }
 
 extern "C" void ss_bullet_sub_contacts(const ssBulletSub *s, ssBulletContacts *o)

@@ -207,10 +207,15 @@ typedef struct ssOdeStats {
     long spectral_radius_exceeded;  /**< periodic checks with rho >= max_spectral_radius */
     double com_shift_max;           /**< largest COM move in one push, m */
     double adapter_time;            /**< wall time in ss_ode_sub_prestep, s (CLOCK_MONOTONIC;
-                                         the whole prestep, model_time included) */
+                                         the whole prestep, model_time included): an estimate
+                                         from sampled presteps (SS_ADAPTER_TIMING_STRIDE in
+                                         subsim/adapter.h) scaled to all of them */
     double model_time;              /**< the part of adapter_time inside common/'s load path
-                                         (ss_model_derivs -> ss_model_loads), s; the adapter's
-                                         own cost is adapter_time - model_time */
+                                         (ss_model_derivs -> ss_model_loads), s, estimated the
+                                         same way; the adapter's own cost is
+                                         adapter_time - model_time */
+    long timed_steps;               /**< presteps whose wall time (whole or load path) was
+                                         measured */
 } ssOdeStats;
 void ss_ode_sub_stats(const ssOdeSub *sub, ssOdeStats *out);
 

@@ -32,20 +32,39 @@ struct ssOdeSub {
     double t;                 /* clock of the next prestep, s */
     double x[SS_MAX_STATE];   /* [13..nstate): the states ODE does not integrate */
     ssLoads loads;            /* of the last prestep */
-    ssMassProps mass;         /* true mass properties in the body now (FRD) */
-    ssAddedMassSplit split;   /* the split in the body now */
+    ssEngineMass em;          /* what the body holds now: the true mass properties (FRD), the
+                                 M_A (about O), the split, the engine tensor (engine body axes)
+                                 and the body origin = COM relative to O (engine body axes);
+                                 em.valid once dBodySetMass has been called */
     double am_scale;          /* engine-body scale of the split (balancing) */
-    double inertia_b[3][3];   /* the engine tensor given to ODE, engine body axes */
-    double com_b[3];          /* body origin (COM) relative to O, engine body axes */
-    int mass_set;             /* dBodySetMass has been called */
-    double ma_in[6][6];       /* the M_A (about O) of the last push */
-    int have_prev;            /* v_prev/w_prev valid */
-    double v_prev[3], w_prev[3], dt_prev; /* NED velocity of O and angular velocity, last prestep */
+    ssAdapterHistory hist;    /* last prestep's velocities, for the residual's acceleration */
     double nudot[6];
+    ssAdapterTiming timing;   /* sampled wall time of the presteps (subsim/adapter.h) */
+    double model_dt;          /* load-path wall time of the prestep being timed, s */
     double force_w[3], torque_w[3];
     ssOdeStats stats;
 };
 
+
+static double wall_now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+/* cost of one wall_now(), s: the fastest of a few runs of back-to-back reads */
+static double clock_read_cost(void)
+{
+    double best = HUGE_VAL;
+    for (int trial = 0; trial < 4; trial++) {
+        const double a = wall_now();
+        double b = a;
+        for (int i = 0; i < 64; i++) b = wall_now();
+        if ((b - a) / 64.0 < best) best = (b - a) / 64.0;
+    }
+    return best;
+}
 
 ssOdeDef ss_ode_default_def(void)
 {
@@ -150,20 +169,14 @@ static ssStatus push_mass(ssOdeSub *s, const ssMassProps *mp, const double ma[6]
 {
     /* nothing changed (tanks empty or full and not re-levelling, M_A at full submergence):
      * the body already holds exactly this */
-    if (s->mass_set && s->split.scale == s->am_scale && memcmp(mp, &s->mass, sizeof *mp) == 0 &&
-        memcmp(ma, s->ma_in, sizeof s->ma_in) == 0)
-        return SS_OK;
-    ssAddedMassSplit sp;
-    ssStatus st = ss_added_mass_split(mp, ma, s->def.added_mass, s->am_scale, &sp, err);
+    if (ss_adapter_mass_unchanged(&s->em, mp, ma, s->am_scale)) return SS_OK;
+    ssEngineMass nm;
+    ssStatus st = ss_adapter_mass_target(&s->map, mp, ma, s->def.added_mass, s->am_scale, &s->em, &nm, err);
     if (st != SS_OK) return st;
-    double Ib[3][3], cb[3];
-    ss_frame_tensor_from_frd(&s->map, SS_CONST_M3(sp.engine_inertia), Ib);
-    for (int i = 0; i < 3; i++)
-        for (int j = i + 1; j < 3; j++) Ib[i][j] = Ib[j][i] = 0.5 * (Ib[i][j] + Ib[j][i]);
-    ss_frame_vec_from_ned(&s->map, mp->com, cb); /* FRD -> engine body axes */
     /* (the split validated the engine body: mass > 0, tensor symmetric positive definite with
      * a margin, so dBodySetMass's own check cannot fail and abort) */
-    double dc[3] = {cb[0] - s->com_b[0], cb[1] - s->com_b[1], cb[2] - s->com_b[2]};
+    const double *cb = nm.com_b;
+    double dc[3] = {cb[0] - s->em.com_b[0], cb[1] - s->em.com_b[1], cb[2] - s->em.com_b[2]};
     if (dc[0] != 0.0 || dc[1] != 0.0 || dc[2] != 0.0) {
         double R[3][3], Rdc[3], wxr[3];
         body_rotation(s->body, R);
@@ -180,18 +193,15 @@ static ssStatus push_mass(ssOdeSub *s, const ssMassProps *mp, const double ma[6]
         double shift = sqrt(dc[0] * dc[0] + dc[1] * dc[1] + dc[2] * dc[2]);
         if (shift > s->stats.com_shift_max) s->stats.com_shift_max = shift;
     }
-    /* ODE's dBodySetMass inverts the tensor: skip it when nothing changed (empty tanks) */
-    if (!s->mass_set || sp.engine_mass != s->split.engine_mass || memcmp(Ib, s->inertia_b, sizeof Ib) != 0) {
+    /* ODE's dBodySetMass checks and inverts the tensor: skip it when nothing changed */
+    if (!s->em.valid || nm.split.engine_mass != s->em.split.engine_mass ||
+        memcmp(nm.inertia_b, s->em.inertia_b, sizeof nm.inertia_b) != 0) {
+        const double(*Ib)[3] = SS_CONST_M3(nm.inertia_b);
         dMass m;
-        dMassSetParameters(&m, sp.engine_mass, 0, 0, 0, Ib[0][0], Ib[1][1], Ib[2][2], Ib[0][1], Ib[0][2], Ib[1][2]);
+        dMassSetParameters(&m, nm.split.engine_mass, 0, 0, 0, Ib[0][0], Ib[1][1], Ib[2][2], Ib[0][1], Ib[0][2], Ib[1][2]);
         dBodySetMass(s->body, &m);
-        s->mass_set = 1;
     }
-    s->mass = *mp;
-    memcpy(s->ma_in, ma, sizeof s->ma_in);
-    s->split = sp;
-    memcpy(s->inertia_b, Ib, sizeof Ib);
-    memcpy(s->com_b, cb, sizeof cb);
+    s->em = nm;
     return SS_OK;
 }
 
@@ -322,7 +332,7 @@ static void attach_geom(ssOdeSub *s, int g, const double p_frd[3], const double 
     dGeomSetBody(s->geoms[g], s->body);
     dGeomSetOffsetRotation(s->geoms[g], R);
     for (int i = 0; i < 3; i++) s->geom_pos_b[g][i] = pb[i];
-    dGeomSetOffsetPosition(s->geoms[g], pb[0] - s->com_b[0], pb[1] - s->com_b[1], pb[2] - s->com_b[2]);
+    dGeomSetOffsetPosition(s->geoms[g], pb[0] - s->em.com_b[0], pb[1] - s->em.com_b[1], pb[2] - s->em.com_b[2]);
     dGeomSetData(s->geoms[g], s);
     dGeomSetCategoryBits(s->geoms[g], s->def.category_bits);
     dGeomSetCollideBits(s->geoms[g], s->def.collide_bits);
@@ -455,16 +465,17 @@ ssOdeSub *ss_ode_sub_create(dWorldID world, dSpaceID space, const ssModel *model
         goto fail;
     }
     dBodySetData(s->body, s);
+    s->timing.clock_read = clock_read_cost();
     dBodySetGravityMode(s->body, 0);        /* subsim applies the true weight itself */
     dBodySetAutoDisableFlag(s->body, 0);    /* a sleeping body would ignore the loads */
     dBodySetLinearDamping(s->body, 0);      /* no engine damping: the hydrodynamics are ours */
     dBodySetAngularDamping(s->body, 0);
     dBodySetMaxAngularSpeed(s->body, dInfinity);
     dBodySetGyroscopicMode(s->body, 1);     /* implicit gyroscopic term (engines.md) */
-    ss_frame_vec_from_ned(&s->map, s->loads.mass.com, s->com_b);
-    s->mass = s->loads.mass;
+    ss_frame_vec_from_ned(&s->map, s->loads.mass.com, s->em.com_b);
+    s->em.mass = s->loads.mass;
     ssEngineBody eb;
-    ss_frame_state_to_engine(&s->map, x0, s->mass.com, &eb);
+    ss_frame_state_to_engine(&s->map, x0, s->em.mass.com, &eb);
     write_body(s->body, &eb);
     if (build_geoms(s, err) != SS_OK) goto fail;
     if (push_mass(s, &s->loads.mass, SS_CONST_M6(s->loads.ma), err) != SS_OK) goto fail;
@@ -483,29 +494,26 @@ static ssStatus body_state(const ssOdeSub *s, double *x, ssError *err)
     ssStatus st = check_body(&eb, s->t, err);
     if (st != SS_OK) return st;
     for (int i = 13; i < s->nstate; i++) x[i] = s->x[i];
-    ss_frame_state_from_engine(&s->map, &eb, s->mass.com, x);
+    ss_frame_state_from_engine(&s->map, &eb, s->em.mass.com, x);
     return SS_OK;
 }
 
-static double wall_now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
-static ssStatus prestep(ssOdeSub *s, double dt, ssError *err);
+static ssStatus prestep(ssOdeSub *s, double dt, int timed, ssError *err);
 
 ssStatus ss_ode_sub_prestep(ssOdeSub *s, double dt, ssError *err)
 {
     if (!s) return ss_error_set(err, SS_ERR_INVALID, "sub", "no sub (NULL)");
+    /* sampled timing (subsim/adapter.h, SS_ADAPTER_TIMING_STRIDE) */
+    if (s->stats.steps % SS_ADAPTER_TIMING_STRIDE != 0) return prestep(s, dt, 0, err);
     const double t0 = wall_now();
-    const ssStatus st = prestep(s, dt, err);
-    s->stats.adapter_time += wall_now() - t0;
+    const ssStatus st = prestep(s, dt, 1, err);
+    ss_adapter_timing_add(&s->timing, wall_now() - t0, s->model_dt);
+    s->stats.timed_steps++;
     return st;
 }
 
-static ssStatus prestep(ssOdeSub *s, double dt, ssError *err)
+static ssStatus prestep(ssOdeSub *s, double dt, int timed, ssError *err)
 {
     if (!(isfinite(dt) && dt > 0.0))
         return ss_error_set(err, SS_ERR_INVALID, "dt", "time step dt = %g s: expected a finite step > 0", dt);
@@ -514,56 +522,28 @@ static ssStatus prestep(ssOdeSub *s, double dt, ssError *err)
     if (st != SS_OK) return st;
     /* THE load path (ss_model_derivs = ss_model_loads + the derivatives of the states ODE does
      * not integrate, and the model's own acceleration for the PREDICTED option) */
-    const double tm = wall_now();
+    const double tm = timed ? wall_now() : 0.0;
     st = ss_model_derivs(s->model, &s->work, s->t, x, dx, &s->loads, err);
-    s->stats.model_time += wall_now() - tm;
+    if (timed) s->model_dt = wall_now() - tm;
     if (st != SS_OK) return st;
     st = push_mass(s, &s->loads.mass, SS_CONST_M6(s->loads.ma), err);
     if (st != SS_OK) return st;
-
-    double R[3][3], v_ned[3], w_ned[3];
-    ss_quat_to_matrix(x + 3, R);
-    for (int i = 0; i < 3; i++) {
-        v_ned[i] = R[i][0] * x[7] + R[i][1] * x[8] + R[i][2] * x[9];
-        w_ned[i] = R[i][0] * x[10] + R[i][1] * x[11] + R[i][2] * x[12];
-    }
-    if (s->def.accel == SS_ODE_ACCEL_PREDICTED)
-        memcpy(s->nudot, dx + 7, sizeof s->nudot);
-    else if (s->have_prev)
-        ss_adapter_nu_dot(SS_CONST_M3(R), x + 7, s->v_prev, s->w_prev, v_ned, w_ned, s->dt_prev, s->nudot);
-    else
-        memset(s->nudot, 0, sizeof s->nudot);
-
-    double f_frd[3], t_frd[3], f_ned[3], t_ned[3];
-    ss_adapter_engine_wrench(&s->loads, &s->split, x + 7, s->nudot, f_frd, t_frd);
-    for (int i = 0; i < 3; i++) {
-        f_ned[i] = R[i][0] * f_frd[0] + R[i][1] * f_frd[1] + R[i][2] * f_frd[2];
-        t_ned[i] = R[i][0] * t_frd[0] + R[i][1] * t_frd[1] + R[i][2] * t_frd[2];
-    }
-    ss_frame_vec_from_ned(&s->map, f_ned, s->force_w);
-    ss_frame_vec_from_ned(&s->map, t_ned, s->torque_w);
-    for (int i = 0; i < 3; i++)
-        if (!isfinite(s->force_w[i]) || !isfinite(s->torque_w[i]))
-            return ss_error_set(err, SS_ERR_NUMERIC, "loads", "the wrench for ODE is not finite (force %g %g %g N, torque %g %g %g N m) at t = %.6f s",
-                        s->force_w[0], s->force_w[1], s->force_w[2], s->torque_w[0], s->torque_w[1], s->torque_w[2], s->t);
+    st = ss_adapter_step_wrench(&s->map, &s->loads, &s->em.split, x,
+                                s->def.accel == SS_ODE_ACCEL_PREDICTED ? dx + 7 : NULL, dt, s->t,
+                                &s->hist, s->nudot, s->force_w, s->torque_w, err);
+    if (st != SS_OK) return st;
     dBodyAddForce(s->body, s->force_w[0], s->force_w[1], s->force_w[2]);
     dBodyAddTorque(s->body, s->torque_w[0], s->torque_w[1], s->torque_w[2]);
-
-    memcpy(s->v_prev, v_ned, sizeof v_ned);
-    memcpy(s->w_prev, w_ned, sizeof w_ned);
-    s->dt_prev = dt;
-    s->have_prev = 1;
     for (int i = 13; i < s->nstate; i++) s->x[i] = x[i] + dt * dx[i];
     s->t += dt;
     s->stats.steps++;
     if (s->def.rho_check_interval > 0 && s->stats.steps % s->def.rho_check_interval == 0) {
-        double rho = ss_added_mass_spectral_radius(&s->split);
-        if (rho > s->stats.spectral_radius_max) s->stats.spectral_radius_max = rho;
-        if (!(rho < s->def.max_spectral_radius)) s->stats.spectral_radius_exceeded++;
-        if (s->def.balance_added_mass) { /* takes effect at the next push */
-            s->am_scale = ss_added_mass_balance_scale(&s->split, NULL);
-            s->stats.added_mass_scale = s->am_scale;
-        }
+        /* a re-balanced scale takes effect at the next push */
+        s->am_scale = ss_adapter_rho_check(&s->em.split, s->def.max_spectral_radius,
+                                           s->def.balance_added_mass, s->am_scale,
+                                           &s->stats.spectral_radius_max,
+                                           &s->stats.spectral_radius_exceeded);
+        s->stats.added_mass_scale = s->am_scale;
     }
     return SS_OK;
 }
@@ -582,10 +562,10 @@ ssStatus ss_ode_sub_set_state(ssOdeSub *s, const double *x, ssError *err)
     ssStatus st = check_state_vec(x, s->nstate, err);
     if (st != SS_OK) return st;
     ssEngineBody eb;
-    ss_frame_state_to_engine(&s->map, x, s->mass.com, &eb);
+    ss_frame_state_to_engine(&s->map, x, s->em.mass.com, &eb);
     write_body(s->body, &eb);
     for (int i = 13; i < s->nstate; i++) s->x[i] = x[i];
-    s->have_prev = 0;
+    s->hist.have_prev = 0;
     return SS_OK;
 }
 
@@ -623,7 +603,7 @@ ssStatus ss_ode_sub_contact_surface(const ssOdeSub *s, double dt, int n, dSurfac
     if (!s || !o) return ss_error_set(err, SS_ERR_INVALID, "sub", "NULL argument");
     if (!(isfinite(dt) && dt > 0.0)) return ss_error_set(err, SS_ERR_INVALID, "dt", "dt = %g s: expected a finite number > 0", dt);
     if (n < 1) return ss_error_set(err, SS_ERR_INVALID, "n_contacts", "n_contacts = %d: expected >= 1", n);
-    const double M = s->split.engine_mass, w = 2.0 * 3.14159265358979323846 / s->def.contact_period;
+    const double M = s->em.split.engine_mass, w = 2.0 * 3.14159265358979323846 / s->def.contact_period;
     const double kp = M * w * w, kd = 2.0 * s->def.contact_damping_ratio * sqrt(kp * M);
     memset(o, 0, sizeof *o);
     o->mode = dContactSoftERP | dContactSoftCFM | dContactApprox1;
@@ -672,7 +652,7 @@ int ss_ode_sub_shape_points(const ssOdeSub *s, double (*out)[3], int max)
 
 void ss_ode_sub_reset_history(ssOdeSub *s)
 {
-    if (s) s->have_prev = 0;
+    if (s) s->hist.have_prev = 0;
 }
 
 dBodyID ss_ode_sub_body(const ssOdeSub *s) { return s ? s->body : 0; }
@@ -691,10 +671,10 @@ void ss_ode_sub_applied(const ssOdeSub *s, ssOdeApplied *o)
 {
     memset(o, 0, sizeof *o);
     if (!s) return;
-    o->mass = s->mass;
-    o->split = s->split;
-    memcpy(o->engine_inertia_b, s->inertia_b, sizeof s->inertia_b);
-    memcpy(o->com_b, s->com_b, sizeof s->com_b);
+    o->mass = s->em.mass;
+    o->split = s->em.split;
+    memcpy(o->engine_inertia_b, s->em.inertia_b, sizeof s->em.inertia_b);
+    memcpy(o->com_b, s->em.com_b, sizeof s->em.com_b);
     memcpy(o->force_w, s->force_w, sizeof s->force_w);
     memcpy(o->torque_w, s->torque_w, sizeof s->torque_w);
     memcpy(o->nudot, s->nudot, sizeof s->nudot);
@@ -702,11 +682,16 @@ void ss_ode_sub_applied(const ssOdeSub *s, ssOdeApplied *o)
 
 void ss_ode_sub_stats(const ssOdeSub *s, ssOdeStats *o)
 {
-    if (s) *o = s->stats;
-    else memset(o, 0, sizeof *o);
+    if (!s) {
+        memset(o, 0, sizeof *o);
+        return;
+    }
+    *o = s->stats;
+    /* the timed presteps stand for all of them */
+    ss_adapter_timing_estimate(&s->timing, s->stats.steps, &o->adapter_time, &o->model_time);
 }
 
 double ss_ode_sub_spectral_radius(const ssOdeSub *s)
 {
-    return s ? ss_added_mass_spectral_radius(&s->split) : (double)NAN;
+    return s ? ss_added_mass_spectral_radius(&s->em.split) : (double)NAN;
 }

@@ -195,6 +195,31 @@ ssStatus ss_added_mass_split(const ssMassProps *mp, const double ma_o[6][6],
                              ssAddedMassScheme scheme, double scale, ssAddedMassSplit *out,
                              ssError *err);
 
+/** What an adapter pushes into its engine body for given mass properties and added mass. */
+typedef struct ssEngineMass {
+    ssAddedMassSplit split;   /**< the added-mass split (engine mass, inertia, residual) */
+    double inertia_b[3][3];   /**< split.engine_inertia in engine body axes (C^T I C),
+                                   symmetrised, kg m^2, about the COM */
+    double com_b[3];          /**< the COM relative to O in engine body axes, m */
+    ssMassProps mass;         /**< the boat's mass properties it was made from (FRD) */
+    double ma[6][6];          /**< the M_A (about O, FRD) it was made from */
+    int valid;                /**< nonzero once filled */
+} ssEngineMass;
+
+/** Fills out for mass properties mp and added mass ma (as ss_added_mass_split, with the same
+ *  validation and errors), plus the engine-axis tensor and COM through map. prev (may be
+ *  NULL): the target made last; when ma is bitwise the M_A of prev (M_A is constant while the
+ *  hull is fully submerged) its validation and the eigenvalues of its linear block are reused
+ *  instead of recomputed. out may not alias prev. No allocation. */
+ssStatus ss_adapter_mass_target(const ssFrameMap *map, const ssMassProps *mp,
+                                const double ma[6][6], ssAddedMassScheme scheme, double scale,
+                                const ssEngineMass *prev, ssEngineMass *out, ssError *err);
+
+/** 1 when cur was made from exactly (bitwise) mp, ma and scale: the engine body already holds
+ *  them and the push can be skipped (empty or full tanks that are not re-levelling). */
+int ss_adapter_mass_unchanged(const ssEngineMass *cur, const ssMassProps *mp,
+                              const double ma[6][6], double scale);
+
 /** rho(M_E^-1 M_res), M_E = diag(m_E 1, I_E): the amplification per step of the explicit
  *  residual with a one-step-old acceleration (< 1 is stable). Computed exactly as the largest
  *  |eigenvalue| of the symmetric L^-1 M_res L^-T (L L^T = M_E) by Jacobi rotations;
@@ -229,6 +254,68 @@ void ss_adapter_engine_wrench(const ssLoads *L, const ssAddedMassSplit *s, const
 void ss_adapter_nu_dot(const double R[3][3], const double nu[6], const double v_prev_ned[3],
                        const double w_prev_ned[3], const double v_ned[3], const double w_ned[3],
                        double dt, double nudot[6]);
+
+/* ---------------------------------------------------------------------------------------- */
+/* One engine step, shared by the ODE and Bullet adapters                                     */
+/* ---------------------------------------------------------------------------------------- */
+
+/** The adapters time every this many-th (sub)step (the whole step and its load path; wall
+ *  time in their stats) and scale the sums to all steps: reading the clock on every step would
+ *  itself be a visible part of the adapter's cost. Prime, so it does not lock onto the
+ *  periodic spectral-radius checks (every 1000 steps by default). */
+#define SS_ADAPTER_TIMING_STRIDE 7
+
+/** Sampled timing of an adapter's (sub)steps (see SS_ADAPTER_TIMING_STRIDE). Zero it, set
+ *  clock_read, then add every timed step with ss_adapter_timing_add. */
+typedef struct ssAdapterTiming {
+    double clock_read;  /**< cost of one clock read, s (measured by the adapter at creation) */
+    long timed;         /**< steps measured */
+    double model_sum;   /**< their load-path wall time, s */
+    long own_kept;      /**< own-cost samples kept */
+    double own_sum;     /**< the kept samples' own cost (whole - load path - 2 clock reads), s */
+    long own_dropped;   /**< samples over 20x the running mean, taken as the thread having been
+                             preempted (one such sample would otherwise count STRIDE times) */
+} ssAdapterTiming;
+
+/** Adds one timed step: whole_s its wall time (load path included), model_s the load path's,
+ *  s. */
+void ss_adapter_timing_add(ssAdapterTiming *t, double whole_s, double model_s);
+
+/** Estimated wall time of all `steps` steps: *adapter_s the whole adapter (load path
+ *  included) and *model_s the load path, s (0 when nothing was timed). */
+void ss_adapter_timing_estimate(const ssAdapterTiming *t, long steps, double *adapter_s,
+                                double *model_s);
+
+/** What an adapter keeps between steps for the explicit added-mass residual: the previous
+ *  step's NED velocity of O (m/s), NED angular velocity (rad/s) and step (s). Zero it (or set
+ *  have_prev = 0) to restart the history, e.g. after teleporting the body. */
+typedef struct ssAdapterHistory {
+    double v_prev[3];  /**< NED velocity of O at the previous step, m/s */
+    double w_prev[3];  /**< NED angular velocity at the previous step, rad/s */
+    double dt_prev;    /**< the previous step, s */
+    int have_prev;     /**< nonzero when the three fields above are valid */
+} ssAdapterHistory;
+
+/** The wrench one engine step applies, from the load path's output: the acceleration for the
+ *  explicit residual (nudot_predicted when not NULL — the model's own x' + 7 —, else the
+ *  backward difference against the history, zero without one), ss_adapter_engine_wrench, and
+ *  the result rotated to the engine world (force at the COM, N; torque about the COM, N m).
+ *  x: sim.h's state (position, quaternion FRD->NED, nu about O) at this step; dt > 0 the step
+ *  about to be taken, s; t the clock, s (for messages). Then records this step's velocities in
+ *  h. SS_ERR_NUMERIC (field "loads", naming the values and t) when the wrench is not finite; h
+ *  is then unchanged. nudot (may be NULL) receives the acceleration used, FRD. No allocation;
+ *  thread-safe for distinct h. */
+ssStatus ss_adapter_step_wrench(const ssFrameMap *map, const ssLoads *L, const ssAddedMassSplit *s,
+                                const double x[13], const double *nudot_predicted, double dt,
+                                double t, ssAdapterHistory *h, double nudot[6], double force_w[3],
+                                double torque_w[3], ssError *err);
+
+/** Periodic stability check of a split in use (every `interval` steps of an adapter): records
+ *  rho = ss_added_mass_spectral_radius(s) in *rho_max (largest so far) and counts it in
+ *  *exceeded when rho >= max_rho; with balance nonzero returns the re-balanced engine scale
+ *  (ss_added_mass_balance_scale) for the next split, else `scale` unchanged. */
+double ss_adapter_rho_check(const ssAddedMassSplit *s, double max_rho, int balance, double scale,
+                            double *rho_max, long *exceeded);
 
 #ifdef __cplusplus
 }
