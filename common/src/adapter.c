@@ -675,3 +675,29 @@ void ss_adapter_timing_estimate(const ssAdapterTiming *t, long steps, double *ad
     const double own = t->own_kept > 0 ? (double)steps * t->own_sum / (double)t->own_kept : 0.0;
     *adapter_s = *model_s + own;
 }
+
+ssStatus ss_adapter_startup_check(const ssMassProps *mp, const double ma[6][6],
+                                  ssAddedMassScheme scheme, int balance, double max_rho,
+                                  double *scale, double *rho, double *rho_unbalanced,
+                                  ssError *err)
+{
+    ssAddedMassSplit sp;
+    ssStatus st = ss_added_mass_split(mp, ma, scheme, 1.0, &sp, err);
+    if (st != SS_OK) return st;
+    double r = ss_added_mass_spectral_radius(&sp);
+    *rho_unbalanced = r;
+    *scale = 1.0;
+    if (balance) {
+        *scale = ss_added_mass_balance_scale(&sp, NULL);
+        if ((st = ss_added_mass_split(mp, ma, scheme, *scale, &sp, err)) != SS_OK) return st;
+        r = ss_added_mass_spectral_radius(&sp);
+    }
+    *rho = r;
+    if (!(r < max_rho))
+        return ss_error_set(err, SS_ERR_NUMERIC, "added_mass",
+                            "start-up check: the explicit added-mass residual has spectral radius "
+                            "rho(M_E^-1 M_res) = %.4g >= %.4g (it would diverge; engine mass "
+                            "%.4g kg, added-mass eigenvalues %.4g..%.4g kg)", r, max_rho,
+                            sp.engine_mass, sp.lin_eig[0], sp.lin_eig[2]);
+    return SS_OK;
+}

@@ -440,22 +440,14 @@ ssOdeSub *ss_ode_sub_create(dWorldID world, dSpaceID space, const ssModel *model
     ss_model_initial_state(model, x0);
     memcpy(s->x, x0, sizeof x0);
     if (ss_model_loads(model, &s->work, 0.0, x0, &s->loads, err) != SS_OK) goto fail;
-    ssAddedMassSplit sp;
-    if (ss_added_mass_split(&s->loads.mass, SS_CONST_M6(s->loads.ma), def.added_mass, 1.0, &sp, err) != SS_OK) goto fail;
-    double rho = ss_added_mass_spectral_radius(&sp);
-    s->stats.spectral_radius_unbalanced = rho;
-    s->am_scale = 1.0;
-    if (def.balance_added_mass) {
-        s->am_scale = ss_added_mass_balance_scale(&sp, NULL);
-        if (ss_added_mass_split(&s->loads.mass, SS_CONST_M6(s->loads.ma), def.added_mass, s->am_scale, &sp, err) != SS_OK) goto fail;
-        rho = ss_added_mass_spectral_radius(&sp);
-    }
-    s->stats.spectral_radius_start = s->stats.spectral_radius_max = rho;
-    s->stats.added_mass_scale = s->am_scale;
-    if (!(rho < def.max_spectral_radius)) {
-        ss_error_set(err, SS_ERR_NUMERIC, "added_mass", "start-up check: the explicit added-mass residual has spectral radius rho(M_E^-1 M_res) = %.4g >= %.4g (it would diverge; engine mass %.4g kg, added-mass eigenvalues %.4g..%.4g kg)",
-             rho, def.max_spectral_radius, sp.engine_mass, sp.lin_eig[0], sp.lin_eig[2]);
-        goto fail;
+    {
+        double rho = 0.0;
+        const ssStatus st0 = ss_adapter_startup_check(&s->loads.mass, SS_CONST_M6(s->loads.ma), def.added_mass,
+                                                      def.balance_added_mass, def.max_spectral_radius, &s->am_scale,
+                                                      &rho, &s->stats.spectral_radius_unbalanced, err);
+        s->stats.spectral_radius_start = s->stats.spectral_radius_max = rho;
+        s->stats.added_mass_scale = s->am_scale;
+        if (st0 != SS_OK) goto fail;
     }
 
     /* the body at the initial state, origin at the COM */

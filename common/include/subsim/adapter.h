@@ -281,6 +281,17 @@ typedef struct ssAdapterTiming {
  *  s. */
 void ss_adapter_timing_add(ssAdapterTiming *t, double whole_s, double model_s);
 
+/** The start-up check of an adapter: splits M_A for the initial mass properties mp (scale 1),
+ *  writes rho of that plain split to *rho_unbalanced, then with balance nonzero re-splits with
+ *  ss_added_mass_balance_scale; *scale receives the engine-body scale in use (1 without
+ *  balancing) and *rho its spectral radius. Errors: those of ss_added_mass_split, and
+ *  SS_ERR_NUMERIC (field "added_mass", naming rho, the bound, the engine mass and the added-mass
+ *  eigenvalues) when rho >= max_rho: the explicit residual would diverge. */
+ssStatus ss_adapter_startup_check(const ssMassProps *mp, const double ma[6][6],
+                                  ssAddedMassScheme scheme, int balance, double max_rho,
+                                  double *scale, double *rho, double *rho_unbalanced,
+                                  ssError *err);
+
 /** Estimated wall time of all `steps` steps: *adapter_s the whole adapter (load path
  *  included) and *model_s the load path, s (0 when nothing was timed). */
 void ss_adapter_timing_estimate(const ssAdapterTiming *t, long steps, double *adapter_s,
