@@ -24,6 +24,15 @@ static double now_s(void)
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
+/* CPU time of this thread, s: the step time the adapter share is taken of (a shared machine
+ * preempts the process; its wall time then holds other programs' work) */
+static double cpu_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
 /* Runs sc on engine e; returns simulated time, sets *wall and *steps. stop: honour
  * stop_on_surface. */
 static double run_one(const RunnerEngine *e, const ssScenario *sc, int stop, double *wall, long *steps,
@@ -43,7 +52,7 @@ static double run_one(const RunnerEngine *e, const ssScenario *sc, int stop, dou
     }
     const double dt = sc->run.dt;
     const long n = (long)ceil(sc->run.duration / dt - 1e-9);
-    double t0 = now_s();
+    double t0 = now_s(), c0 = cpu_s();
     long i = 0;
     for (; i < n; i++) {
         if (stop && sc->run.stop_on_surface && e->state(s)[2] <= sc->run.surfaced_depth) break;
@@ -53,10 +62,12 @@ static double run_one(const RunnerEngine *e, const ssScenario *sc, int stop, dou
         }
     }
     *wall = now_s() - t0;
+    const double cpu = cpu_s() - c0;
     *steps = i;
-    /* the adapter's own share of the step: its time minus the load path's, over the wall time */
+    /* the adapter's own share of the step: its time minus the load path's (the adapter's sampled
+     * estimate, preempted samples dropped), over the CPU time of the steps */
     double ad = 0.0, mo = 0.0;
-    *adapter_share = (e->stats && e->stats(s, &ad, &mo) == 0 && *wall > 0.0) ? (ad - mo) / *wall : (double)NAN;
+    *adapter_share = (e->stats && e->stats(s, &ad, &mo) == 0 && cpu > 0.0) ? (ad - mo) / cpu : (double)NAN;
     double t = e->time(s);
     e->destroy(s);
     ss_model_destroy(m);

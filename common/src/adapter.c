@@ -152,21 +152,21 @@ void ss_frame_tensor_from_frd(const ssFrameMap *map, const double I[3][3], doubl
 void ss_frame_state_from_engine(const ssFrameMap *map, const ssEngineBody *eb,
                                 const double p_frd[3], double x[13])
 {
-    double qn[4], Rn[3][3], Re[3][3], pb[3], r_w[3], o_e[3], v_oe[3], w_x_r[3], v_on[3], w_n[3];
+    /* everything in NED: the engine's C maps vectors, and R_ned = C R_e C^T, so the engine-world
+     * lever R_e C^T p of the point P is C^T (R_ned p) and one rotation matrix serves */
+    double qn[4], Rn[3][3], r_n[3], p_n[3], v_pn[3], w_n[3], wxr[3], v_on[3];
     double qe[4] = {eb->quat[0], eb->quat[1], eb->quat[2], eb->quat[3]};
     quat_normalise(qe);
-    ss_quat_to_matrix(qe, Re);
     ss_frame_quat_to_ned(map, qe, qn);
     ss_quat_to_matrix(qn, Rn);
-    ss_frame_vec_from_ned(map, p_frd, pb);   /* P in engine body axes */
-    ss_m3_mulv(SS_CM3(Re), pb, r_w);         /* O -> P, engine world */
-    for (int i = 0; i < 3; i++) o_e[i] = eb->pos[i] - r_w[i];
-    ss_frame_pos_to_ned(map, o_e, x);
+    ss_m3_mulv(SS_CM3(Rn), p_frd, r_n);        /* O -> P, NED */
+    ss_frame_pos_to_ned(map, eb->pos, p_n);    /* P, NED */
+    for (int i = 0; i < 3; i++) x[i] = p_n[i] - r_n[i];
     for (int i = 0; i < 4; i++) x[3 + i] = qn[i];
-    ss_v3_cross(eb->ang_vel, r_w, w_x_r);
-    for (int i = 0; i < 3; i++) v_oe[i] = eb->lin_vel[i] - w_x_r[i];
-    ss_frame_vec_to_ned(map, v_oe, v_on);
+    ss_frame_vec_to_ned(map, eb->lin_vel, v_pn);
     ss_frame_vec_to_ned(map, eb->ang_vel, w_n);
+    ss_v3_cross(w_n, r_n, wxr);
+    for (int i = 0; i < 3; i++) v_on[i] = v_pn[i] - wxr[i];
     ss_m3_tmulv(SS_CM3(Rn), v_on, x + 7);
     ss_m3_tmulv(SS_CM3(Rn), w_n, x + 10);
 }

@@ -196,9 +196,14 @@ static ssStatus push_mass(ssOdeSub *s, const ssMassProps *mp, const double ma[6]
     /* ODE's dBodySetMass checks and inverts the tensor: skip it when nothing changed */
     if (!s->em.valid || nm.split.engine_mass != s->em.split.engine_mass ||
         memcmp(nm.inertia_b, s->em.inertia_b, sizeof nm.inertia_b) != 0) {
-        const double(*Ib)[3] = SS_CONST_M3(nm.inertia_b);
+        /* the dMass fields directly (public in ode/mass.h): dMassSetParameters would check
+         * positive-definiteness once more by a Cholesky factorisation (libode 0.16 does so on
+         * every call), which the split's own check already guarantees */
         dMass m;
-        dMassSetParameters(&m, nm.split.engine_mass, 0, 0, 0, Ib[0][0], Ib[1][1], Ib[2][2], Ib[0][1], Ib[0][2], Ib[1][2]);
+        dMassSetZero(&m);
+        m.mass = nm.split.engine_mass;
+        for (int i = 0; i < 3; i++)
+            for (int j = 0; j < 3; j++) m.I[i * 4 + j] = nm.inertia_b[i][j];
         dBodySetMass(s->body, &m);
     }
     s->em = nm;
