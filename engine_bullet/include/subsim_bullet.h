@@ -17,9 +17,10 @@
  *      (ss_model_derivs -> ss_model_loads) at the sub's clock;
  *   3. pushes mass, full inertia tensor and COM (the added-mass split of subsim/adapter.h folded
  *      in): Bullet's body frame is the COM with principal axes, so the tensor is diagonalised
- *      relative to the previous principal frame (continuous), the hull shapes sit in a
- *      btCompoundShape re-offset by the inverse of (Q, c), and the body is moved so that the hull
- *      does not move, with v' = v + w x dc (hull-point velocities unchanged);
+ *      relative to the previous principal frame (continuous), the hull shapes sit at fixed
+ *      poses in an inner btCompoundShape, the single child of the body's compound, re-offset by
+ *      the inverse of (Q, c), and the body is moved so that the hull does not move, with
+ *      v' = v + w x dc (hull-point velocities unchanged);
  *   4. applies the load path's wrench (ss_adapter_engine_wrench: true weight at the true COM,
  *      hydrodynamics, explicit added-mass residual) as a central force and a torque. World
  *      gravity never acts on the hull (BT_DISABLE_WORLD_GRAVITY OR-ed into its flags, which keep

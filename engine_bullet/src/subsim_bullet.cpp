@@ -55,7 +55,10 @@ struct ssBulletSub {
     ssBulletDef def;
     ssFrameMap map;
     int nstate;
-    btCompoundShape *compound;
+    btCompoundShape *compound; /* the body's shape: one child, `inner`, at T_BH (the hull frame in
+                                  the body frame) — a COM or principal-axes move updates one
+                                  child transform */
+    btCompoundShape *inner;    /* the hull's pieces at their fixed poses in the hull frame H */
     int nchild;
     btCollisionShape *child[SS_BT_MAX_CHILDREN];
     btTransform child_h[SS_BT_MAX_CHILDREN]; /* child poses in the hull frame H (engine body axes at O) */
@@ -311,11 +314,13 @@ static ssStatus body_state(const ssBulletSub *s, double *x, ssError *err)
 
 static void update_children(ssBulletSub *s)
 {
-    btTransform tbh = t_hb(s).inverse();
-    for (int i = 0; i < s->nchild; i++) s->compound->updateChildTransform(i, tbh * s->child_h[i], i == s->nchild - 1);
+    s->compound->updateChildTransform(0, t_hb(s).inverse(), true);
 }
 
-static ssStatus push_mass(ssBulletSub *s, const ssMassProps *mp, const double ma[6][6], ssError *err)
+/* in_tick: called from the pre-tick callback, where the world recomputes every active body's
+ * AABB in its collision detection right after (btCollisionWorld::updateAabbs): no need to do it
+ * here too */
+static ssStatus push_mass(ssBulletSub *s, const ssMassProps *mp, const double ma[6][6], bool in_tick, ssError *err)
 {
     if (ss_adapter_mass_unchanged(&s->em, mp, ma, s->am_scale)) return SS_OK;
     ssEngineMass nm;
@@ -349,7 +354,7 @@ static ssStatus push_mass(ssBulletSub *s, const ssMassProps *mp, const double ma
     s->body->updateInertiaTensor();
     s->body->setLinearVelocity(vn);
     update_children(s);
-    if (s->body->getBroadphaseHandle()) s->world->updateSingleAabb(s->body);
+    if (!in_tick && s->body->getBroadphaseHandle()) s->world->updateSingleAabb(s->body);
     s->body->activate(true);
     if (shift > s->stats.com_shift_max) s->stats.com_shift_max = shift;
     if (s->em.valid && turn > s->stats.axes_turn_max) s->stats.axes_turn_max = turn;
@@ -372,17 +377,19 @@ static void add_child(ssBulletSub *s, btCollisionShape *shape, const double p_fr
     int i = s->nchild++;
     s->child[i] = shape;
     s->child_h[i] = btTransform(R, v3(pb));
-    s->compound->addChildShape(t_hb(s).inverse() * s->child_h[i], shape);
+    s->inner->addChildShape(s->child_h[i], shape);
 }
 
 static ssStatus build_shapes(ssBulletSub *s, ssError *err)
 {
     const double O[3] = {0, 0, 0};
     const double I3[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
-    s->compound = new btCompoundShape(true, SS_BT_MAX_CHILDREN);
-    if (!s->compound) return ss_error_set(err, SS_ERR_NOMEM, "bullet.shape", "out of memory for the compound shape");
+    s->compound = new btCompoundShape(true, 1);
+    s->inner = new btCompoundShape(true, SS_BT_MAX_CHILDREN);
+    if (!s->compound || !s->inner) return ss_error_set(err, SS_ERR_NOMEM, "bullet.shape", "out of memory for the compound shape");
     if (s->def.hull_shape == SS_BULLET_HULL_NONE) {
         add_child(s, new btSphereShape(0.01), O, I3);
+        s->compound->addChildShape(t_hb(s).inverse(), s->inner);
         return SS_OK;
     }
     const ssHullDef *h = ss_hull_def(ss_model_hull(s->model));
@@ -429,6 +436,7 @@ static ssStatus build_shapes(ssBulletSub *s, ssError *err)
         const double rot[3][3] = {{1, 0, 0}, {0, ey, -ez}, {0, ez, ey}};
         add_child(s, new btBoxShape(btVector3(0.5 * f->chord, 0.5 * (s1 - s0), 0.5 * f->thickness)), spos, rot);
     }
+    s->compound->addChildShape(t_hb(s).inverse(), s->inner);
     return SS_OK;
 }
 
@@ -461,7 +469,7 @@ static ssStatus substep(ssBulletSub *s, double dt, bool timed, ssError *err)
     st = ss_model_derivs(s->model, &s->work, s->t, x, dx, &s->loads, err);
     if (timed) s->model_dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (st != SS_OK) return st;
-    st = push_mass(s, &s->loads.mass, SS_CONST_M6(s->loads.ma), err);
+    st = push_mass(s, &s->loads.mass, SS_CONST_M6(s->loads.ma), true, err);
     if (st != SS_OK) return st;
     st = ss_adapter_step_wrench(&s->map, &s->loads, &s->em.split, x,
                                 s->def.accel == SS_BULLET_ACCEL_PREDICTED ? dx + 7 : nullptr, dt,
@@ -539,6 +547,7 @@ extern "C" void ss_bullet_sub_destroy(ssBulletSub *s)
     }
     for (int i = 0; i < s->nchild; i++) delete s->child[i];
     delete s->compound;
+    delete s->inner;
     delete s;
 }
 
@@ -612,7 +621,7 @@ extern "C" ssBulletSub *ss_bullet_sub_create(void *world, const ssModel *model, 
     ss_model_initial_state(model, x0);
     ss_frame_state_to_engine(&s->map, x0, s->em.mass.com, &eb);
     write_body(s, &eb);
-    if (push_mass(s, &s->loads.mass, SS_CONST_M6(s->loads.ma), err) != SS_OK) goto bad;
+    if (push_mass(s, &s->loads.mass, SS_CONST_M6(s->loads.ma), false, err) != SS_OK) goto bad;
     s->world->addRigidBody(s->body, def.collision_group, def.collision_mask);
     s->body->setGravity(btVector3(0, 0, 0));
     /* the pre-tick dispatcher of this world (shared by its subs) */
@@ -704,7 +713,7 @@ extern "C" ssStatus ss_bullet_sub_set_mass(ssBulletSub *s, const ssMassProps *mp
     read_body(s, &eb);
     ssStatus st = check_body(&eb, s->t, err);
     if (st != SS_OK) return st;
-    return push_mass(s, mp, ma, err);
+    return push_mass(s, mp, ma, false, err);
 }
 
 extern "C" void ss_bullet_sub_reset_history(ssBulletSub *s)
@@ -797,9 +806,10 @@ extern "C" int ss_bullet_sub_shape_points(const ssBulletSub *s, double (*pts)[3]
         if (n < max && pts) put3(t * p, pts[n]);
         n++;
     };
-    for (int i = 0; i < s->compound->getNumChildShapes(); i++) {
-        const btTransform t = tb * s->compound->getChildTransform(i);
-        const btCollisionShape *cs = s->compound->getChildShape(i);
+    const btTransform twh = tb * s->compound->getChildTransform(0);
+    for (int i = 0; i < s->inner->getNumChildShapes(); i++) {
+        const btTransform t = twh * s->inner->getChildTransform(i);
+        const btCollisionShape *cs = s->inner->getChildShape(i);
         if (const btConvexHullShape *cv = dynamic_cast<const btConvexHullShape *>(cs)) {
             for (int k = 0; k < cv->getNumPoints(); k++) put(t, cv->getUnscaledPoints()[k]);
         } else if (const btBoxShape *bx = dynamic_cast<const btBoxShape *>(cs)) {
