@@ -263,7 +263,7 @@ static void read_body(const ssBulletSub *s, ssEngineBody *eb)
 {
     const btTransform &T = s->body->getCenterOfMassTransform();
     btQuaternion q;
-    hull_pose(s).getBasis().getRotation(q);
+    T.getBasis().timesTranspose(s->Q).getRotation(q); /* R_WH = R_WB Q^T */
     put3(T.getOrigin(), eb->pos);
     eb->quat[0] = q.w();
     eb->quat[1] = q.x();

@@ -1,191 +1,20 @@
-/* Contact scenarios of the Bullet runner (issue 5, "Tests (numbers)": ice and seabed, the same
- * bars as the ODE adapter's engine_ode/tests/test_ode_contact.c, measured the same way), on the
- * repository's scenarios/ice_surfacing.yaml and scenarios/seabed_liftoff.yaml.
- *
- * Contact force: the sum of the normal impulses / dt over the hull's manifolds, along the world
- * up. Penetration is measured from the geometry (ss_bullet_runner_contact_now: the deepest vertex of
- * the collision shape - convex hull vertices, casing and sail box corners - beyond the
- * obstacle's surface), not with libccd. For convex polytopes against a plane or a box face this
- * is the exact penetration depth.
- *
- * Definitions used below:
- *   steady contact force: the mean total normal contact force over a window where the boat is at
- *     rest (ice: the last 5 s; seabed: 3-5 s, before the blow starts at 5 s);
- *   impact speed: the upward speed of O at the step before the first contact; rebound speed: the
- *     largest downward speed of O after the first contact (0 if it never moves down);
- *   predicted lift-off: the first time (1 ms grid) at which buoyancy - weight > 0 by the model's
- *     mass history (ss_model_loads at the resting state, advancing only the clock: the blow is
- *     prescribed, so the tank water depends on time alone);
- *   lift-off: the first time after the blow starts at which the seabed's normal contact force has
- *     fallen to <= 0.5 % of the pre-blow static force. */
-#define _POSIX_C_SOURCE 200809L
-#include <math.h>
-#include <stdio.h>
-#include <stdlib.h>
-#include <string.h>
-
-#include "ss_test.h"
-#include "subsim_io/scenario_io.h"
+/* Contact scenarios of the Bullet runner (issue 5: ice and seabed, the same bars as ODE's): the
+ * shared test of tests/engine_contact.c on ss_bullet_runner_*. Contact force: the normal impulses
+ * / dt over the hull's manifolds along the world up; penetration by the shared libccd ruler. */
+#include "engine_contact.h"
 #include "subsim_bullet_runner.h"
 
-static ssModel *load(const char *file, ssScenario *sc)
+static int contacts(void *r, ssContactStats *out, ssError *err)
 {
-    char path[1024];
-    snprintf(path, sizeof path, "%s/scenarios/%s", SUBSIM_SOURCE_DIR, file);
-    ssIoError ie;
-    memset(&ie, 0, sizeof ie);
-    if (ss_scenario_load_file(path, NULL, 0, sc, &ie) != SS_OK) {
-        fprintf(stderr, "cannot load %s: %s\n", path, ie.message);
-        return NULL;
-    }
-    ssError err = {0};
-    ssModel *m = ss_model_create(sc, &err);
-    if (!m) fprintf(stderr, "model %s: %s\n", file, err.message);
-    return m;
-}
-
-static void test_ice(void)
-{
-    ssScenario sc;
-    ssModel *m = load("ice_surfacing.yaml", &sc);
-    SS_CHECK("ice model", m != NULL);
-    if (!m) return;
-    ssError err = {0};
-    void *r = ss_bullet_runner_create(m, &err);
-    SS_CHECK("ice runner", r != NULL);
-    if (!r) {
-        fprintf(stderr, "%s\n", err.message);
-        ss_model_destroy(m);
-        return;
-    }
-    const double dt = sc.run.dt, T = sc.run.duration;
-    const long n = (long)floor(T / dt + 0.5);
-    double impact = NAN, up_prev = 0.0, rebound = 0.0, t_first = NAN, fsum = 0.0, pen_rest = 0.0, vmax_rest = 0.0;
-    long nwin = 0;
-    int ok = 1;
-    for (long i = 0; i < n && ok; i++) {
-        double z0 = ss_bullet_runner_state(r)[2];
-        if (ss_bullet_runner_step(r, dt, &err) != SS_OK) {
-            fprintf(stderr, "ice step: %s\n", err.message);
-            ok = 0;
-            break;
-        }
-        const double *x = ss_bullet_runner_state(r);
-        double t = ss_bullet_runner_time(r), up = -(x[2] - z0) / dt, f, pen;
-        int np;
-        ss_bullet_runner_contact_now(r, &f, &pen, &np);
-        if (isnan(t_first) && np > 0) {
-            t_first = t;
-            /* the step before: in Bullet the contact's impulse already acts in the step whose
-             * collision pass finds it (the ODE test takes that step's speed, set before its
-             * contact acted) */
-            impact = up_prev;
-        } else if (!isnan(t_first)) {
-            rebound = fmax(rebound, -up);
-        }
-        up_prev = up;
-        if (t > T - 5.0) {
-            fsum += f;
-            nwin++;
-            pen_rest = fmax(pen_rest, pen);
-            vmax_rest = fmax(vmax_rest, fabs(up));
-        }
-    }
-    SS_CHECK("ice run finished", ok);
-    ssContactStats cs;
-    SS_CHECK("ice contacts occurred", ss_bullet_runner_contacts(r, &cs) == 1);
-    double fmean = nwin ? fsum / (double)nwin : (double)NAN;
-    printf("ice: first contact at t = %.3f s, impact speed %.4f m/s, rebound speed %.5f m/s\n", t_first, impact, rebound);
-    printf("ice: at rest (last 5 s): contact force %.3f N vs net buoyancy %.3f N (%.3f %%), penetration %.3f mm "
-           "(max over the run %.3f mm), |w| <= %.2e m/s; peak force %.0f N; final depth %.4f m\n",
-           fmean, cs.final_net_buoyancy, 100.0 * (fmean - cs.final_net_buoyancy) / cs.final_net_buoyancy,
-           1e3 * pen_rest, 1e3 * cs.max_penetration, vmax_rest, cs.peak_contact_force, ss_bullet_runner_state(r)[2]);
-    SS_CHECK("ice hit", isfinite(t_first) && impact > 0.05);
-    SS_CHECK("ice at rest", vmax_rest < 1e-3);
-    SS_CHECK_NEAR("ice penetration at rest <= 5 mm", 0.0, pen_rest, 5e-3);
-    SS_CHECK_NEAR("ice max penetration <= 5 mm", 0.0, cs.max_penetration, 5e-3);
-    SS_CHECK("ice net buoyancy positive", cs.final_net_buoyancy > 100.0);
-    SS_CHECK_REL("ice steady contact force = net buoyancy (2 %)", cs.final_net_buoyancy, fmean, 0.02, 0.0);
-    SS_CHECK("ice rebound speed < impact speed", rebound < impact);
-    ss_bullet_runner_destroy(r);
-    ss_model_destroy(m);
-}
-
-static void test_seabed(void)
-{
-    ssScenario sc;
-    ssModel *m = load("seabed_liftoff.yaml", &sc);
-    SS_CHECK("seabed model", m != NULL);
-    if (!m) return;
-    ssError err = {0};
-    void *r = ss_bullet_runner_create(m, &err);
-    SS_CHECK("seabed runner", r != NULL);
-    if (!r) {
-        fprintf(stderr, "%s\n", err.message);
-        ss_model_destroy(m);
-        return;
-    }
-    double t_blow = INFINITY;
-    for (int k = 0; k < sc.boat.n_tanks; k++) t_blow = fmin(t_blow, sc.boat.tanks[k].schedule.t_start_s);
-    const double dt = sc.run.dt, T = sc.run.duration;
-    const long n = (long)floor(T / dt + 0.5);
-    double fsum = 0.0, fstatic = NAN, t_lift = NAN, net_weight = NAN, x_rest[SS_MAX_STATE], f_after = 0.0;
-    long nwin = 0;
-    int ok = 1;
-    for (long i = 0; i < n; i++) {
-        if (ss_bullet_runner_step(r, dt, &err) != SS_OK) {
-            fprintf(stderr, "seabed step: %s\n", err.message);
-            ok = 0;
-            break;
-        }
-        double t = ss_bullet_runner_time(r), f;
-        ss_bullet_runner_contact_now(r, &f, NULL, NULL) /* the seabed is the only obstacle */;
-        if (t > t_blow - 2.0 && t <= t_blow) {
-            fsum += f;
-            nwin++;
-        }
-        if (fabs(t - (t_blow - 1.0)) < 0.5 * dt) { /* the resting state and its net weight */
-            memcpy(x_rest, ss_bullet_runner_state(r), sizeof x_rest);
-            ssLoads L;
-            if (ss_bullet_runner_loads(r, &L, &err) == SS_OK) net_weight = L.weight - L.buoyancy;
-        }
-        if (t > t_blow && isnan(fstatic)) fstatic = fsum / (double)nwin;
-        if (t > t_blow && isnan(t_lift) && f <= 0.005 * fstatic) t_lift = t;
-        if (isfinite(t_lift) && t > t_lift + 0.5) f_after = fmax(f_after, f);
-    }
-    SS_CHECK("seabed run finished", ok);
-    /* the mass history's prediction */
-    double t_pred = NAN;
-    ssWork w;
-    memset(&w, 0, sizeof w);
-    for (double t = t_blow; t < T; t += 1e-3) {
-        ssLoads L;
-        if (ss_model_loads(m, &w, t, x_rest, &L, &err) != SS_OK) break;
-        if (L.buoyancy - L.weight > 0.0) {
-            t_pred = t;
-            break;
-        }
-    }
-    ssContactStats cs;
-    ss_bullet_runner_contacts(r, &cs);
-    printf("seabed: static contact force %.3f N vs net weight %.3f N (%.3f %%); max penetration %.3f mm\n", fstatic,
-           net_weight, 100.0 * (fstatic - net_weight) / net_weight, 1e3 * cs.max_penetration);
-    printf("seabed: lift-off at t = %.3f s, predicted by the mass history %.3f s (diff %+.3f s); final depth %.3f m\n",
-           t_lift, t_pred, t_lift - t_pred, ss_bullet_runner_state(r)[2]);
-    SS_CHECK("seabed heavy", net_weight > 10.0);
-    SS_CHECK_REL("seabed static contact force = net weight (2 %)", net_weight, fstatic, 0.02, 0.0);
-    SS_CHECK("seabed prediction found", isfinite(t_pred));
-    SS_CHECK_NEAR("seabed lift-off within 0.2 s of the prediction", t_pred, t_lift, 0.2);
-    SS_CHECK_NEAR("seabed stays off after lift-off", 0.0, f_after, 1e-9);
-    SS_CHECK("seabed rises after lift-off", ss_bullet_runner_state(r)[2] < x_rest[2] - 0.1);
-    ss_bullet_runner_destroy(r);
-    ss_model_destroy(m);
+    (void)err;
+    return ss_bullet_runner_contacts(r, out);
 }
 
 int main(int argc, char **argv)
 {
-    const char *only = argc > 1 ? argv[1] : "";
-    if (!*only || !strcmp(only, "ice")) test_ice();
-    if (!*only || !strcmp(only, "seabed")) test_seabed();
-    return ss_test_finish("bullet_contact");
+    /* Bullet: the contact's impulse already acts in the step whose collision pass finds it */
+    const ContactEngine e = {"bullet", ss_bullet_runner_create, ss_bullet_runner_destroy, ss_bullet_runner_step,
+                             ss_bullet_runner_time, ss_bullet_runner_state, ss_bullet_runner_loads, contacts,
+                             ss_bullet_runner_contact_now, NULL, 1};
+    return contact_tests_main(&e, argc, argv);
 }
