@@ -25,7 +25,7 @@ endif()
 
 if(SUBSIM_BUILD_TESTS)
   enable_testing()
-  add_executable(test_bullet tests/test_bullet.c)
+  add_executable(test_bullet tests/test_bullet.c ${PROJECT_SOURCE_DIR}/tests/engine_motion.c)
   target_include_directories(test_bullet PRIVATE ${PROJECT_SOURCE_DIR}/tests)
   target_link_libraries(test_bullet PRIVATE subsim::bullet)
   add_test(NAME bullet COMMAND test_bullet)

@@ -21,7 +21,7 @@ endif()
 
 if(SUBSIM_BUILD_TESTS)
   enable_testing()
-  add_executable(test_ode tests/test_ode.c)
+  add_executable(test_ode tests/test_ode.c ${PROJECT_SOURCE_DIR}/tests/engine_motion.c)
   target_include_directories(test_ode PRIVATE ${PROJECT_SOURCE_DIR}/tests)
   target_link_libraries(test_ode PRIVATE subsim::ode)
   add_test(NAME ode COMMAND test_ode)

@@ -1,40 +1,26 @@
-/* The Bullet adapter (issue 5): free-motion agreement with the reference and first-order
- * convergence; 1/4/10 substeps per stepSimulation (forces neither accumulate nor vanish); the
- * hull's geometry and point velocities continuous across mass-property pushes (principal frame
- * + compound re-offset); a tumbling body with products of inertia against the reference;
- * added-mass stability at A/m = 5 and 30; a resting hull on a seabed lifts off when blown; the
- * user's pre-tick callback still runs; the runner glue. Numbers, printed. C, not C++. */
+/* The Bullet adapter (issue 5). The tests every engine shares (tests/engine_motion.c: agreement
+ * with the reference and first-order convergence, the start-up spectral radius and the principal
+ * frame's continuity, the predicted acceleration, world-frame independence, the pressure blow,
+ * tumbling with products of inertia, added-mass stability at A/m = 5 and 30, the 10-minute run)
+ * on a Bullet MotionEngine, and Bullet's own: 1, 4 and 10 substeps per stepSimulation (forces
+ * neither accumulate nor vanish), geometry continuity across mass pushes (compound re-offset), a
+ * sleeping-prone hull resting on the seabed lifting off when blown, the user's pre-tick callback
+ * beside the dispatcher, the runner. `test_bullet long` runs the 10-minute run. */
 #define _POSIX_C_SOURCE 200809L
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
+#include "engine_motion.h"
 #include "ss_test.h"
 #include "subsim_bullet.h"
 #include "subsim_bullet_runner.h"
 
 #define PI 3.14159265358979323846
 #define DEG (PI / 180.0)
-
-static double now_s(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
-static ssModel *model_or_die(const ssScenario *sc)
-{
-    ssError err = {0};
-    ssModel *m = ss_model_create(sc, &err);
-    if (!m) {
-        fprintf(stderr, "model: %s\n", err.message);
-        exit(1);
-    }
-    return m;
-}
+#define model_or_die motion_model_or_die
+#define pitch_of motion_pitch_of
 
 /* a user's world: gravity ON (it must not act on the hull), z up */
 static ssBulletWorld *world_create(void)
@@ -67,145 +53,113 @@ static ssBulletSub *sub_or_die(ssBulletWorld *w, const ssModel *m, const ssBulle
     return s;
 }
 
-static double pitch_of(const double *x)
+/* ---- the Bullet MotionEngine: a user's world (gravity on, the helper's) with one sub ---------- */
+
+typedef struct BtHandle {
+    ssBulletWorld *w;
+    ssBulletSub *sub;
+} BtHandle;
+
+static void *bt_create(const ssModel *m, const MotionOpts *o, ssError *err)
 {
-    double rpy[3];
-    ss_quat_to_euler(x + 3, rpy);
-    return rpy[1];
-}
-
-/* ---- (a) free-motion agreement ------------------------------------------------------------- */
-
-typedef struct Track {
-    int n;
-    double *z, *pitch;
-} Track;
-
-static Track run_reference(const ssModel *m, int nmax, int *n_surf, double *peak)
-{
-    ssError err = {0};
-    ssSim *s = ss_sim_create(m, &err);
-    Track t = {nmax, calloc((size_t)nmax, sizeof(double)), calloc((size_t)nmax, sizeof(double))};
-    const double surf = ss_model_scenario(m)->run.surfaced_depth;
-    *peak = 0.0;
-    *n_surf = -1;
-    int k;
-    for (k = 0; k < nmax; k++) {
-        const double *x = ss_sim_state(s);
-        t.z[k] = x[2];
-        t.pitch[k] = pitch_of(x);
-        *peak = fmax(*peak, fabs(t.pitch[k]));
-        if (x[2] <= surf) {
-            *n_surf = k;
-            break;
-        }
-        ss_sim_step(s, 1e-3, &err);
+    ssBulletDef def = ss_bullet_default_def();
+    def.frame = o->frame;
+    if (o->predicted) def.accel = SS_BULLET_ACCEL_PREDICTED;
+    if (o->no_shape) def.hull_shape = SS_BULLET_HULL_NONE;
+    BtHandle *h = calloc(1, sizeof *h);
+    if (!h) return NULL;
+    h->w = world_create();
+    h->sub = ss_bullet_sub_create(ss_bullet_world_handle(h->w), m, &def, err);
+    if (!h->sub) {
+        ss_bullet_world_destroy(h->w);
+        free(h);
+        return NULL;
     }
-    t.n = k + 1 <= nmax ? k + 1 : nmax;
-    ss_sim_destroy(s);
-    return t;
+    return h;
 }
 
-typedef struct BtRun {
-    double dz, dpitch, wall, adapter;
-    long steps;
-    int ok;
-    ssBulletStats stats;
-    double *z, *pitch; /* the samples (if keep) */
-} BtRun;
-
-/* frames of 1 ms with `sub` substeps each, sampled every frame against ref */
-static BtRun run_bullet(const ssModel *m, int sub, const ssBulletDef *def, const Track *ref, int keep)
+static void bt_destroy(void *p)
 {
-    BtRun r;
-    memset(&r, 0, sizeof r);
+    BtHandle *h = p;
+    ss_bullet_sub_destroy(h->sub);
+    ss_bullet_world_destroy(h->w);
+    free(h);
+}
+
+static ssStatus bt_frame(void *p, double dt, int n, ssError *err)
+{
+    BtHandle *h = p;
+    frame(h->w, dt, n);
+    return ss_bullet_sub_error(h->sub, err);
+}
+
+static ssStatus bt_state(void *p, double x[SS_MAX_STATE], ssError *err)
+{
+    return ss_bullet_sub_state(((BtHandle *)p)->sub, x, err);
+}
+
+static void bt_stats(void *p, MotionStats *o)
+{
+    BtHandle *h = p;
+    ssBulletStats st;
+    ssBulletApplied ap;
+    ss_bullet_sub_stats(h->sub, &st);
+    ss_bullet_sub_applied(h->sub, &ap);
+    o->steps = st.steps;
+    o->rho_start = st.spectral_radius_start;
+    o->rho_unbalanced = st.spectral_radius_unbalanced;
+    o->scale = st.added_mass_scale;
+    o->rho_max = st.spectral_radius_max;
+    o->rho_exceeded = st.spectral_radius_exceeded;
+    o->com_shift_max = st.com_shift_max;
+    o->axes_turn_max = st.axes_turn_max;
+    o->adapter_time = st.adapter_time;
+    o->model_time = st.model_time;
+    o->engine_mass = ap.split.engine_mass;
+    o->alpha = ap.split.alpha;
+    o->mass = ap.mass.mass;
+}
+
+static const MotionEngine BULLET_ENGINE = {"Bullet", bt_create, bt_destroy, bt_frame, bt_state, bt_stats};
+
+/* the classic explicit scheme is refused by the start-up check */
+static void added_mass_schemes(const ssModel *m, double ratio)
+{
+    (void)ratio;
+    ssBulletDef de = ss_bullet_default_def();
+    de.hull_shape = SS_BULLET_HULL_NONE;
+    de.balance_added_mass = 0;
+    de.added_mass = SS_ADDED_MASS_EXPLICIT;
     ssBulletWorld *w = world_create();
-    ssBulletSub *s = sub_or_die(w, m, def);
     ssError err = {0};
-    double x[SS_MAX_STATE];
-    if (keep) {
-        r.z = calloc((size_t)ref->n, sizeof(double));
-        r.pitch = calloc((size_t)ref->n, sizeof(double));
-    }
-    r.ok = 1;
-    double t0 = now_s();
-    for (int k = 0; k < ref->n; k++) {
-        if (ss_bullet_sub_state(s, x, &err) != SS_OK || ss_bullet_sub_error(s, &err) != SS_OK) {
-            fprintf(stderr, "bullet run: %s\n", err.message);
-            r.ok = 0;
-            break;
-        }
-        if (fabs(ss_bullet_sub_time(s) - 1e-3 * k) > 1e-9) {
-            fprintf(stderr, "bullet run: clock %.9f at frame %d\n", ss_bullet_sub_time(s), k);
-            r.ok = 0;
-            break;
-        }
-        if (keep) {
-            r.z[k] = x[2];
-            r.pitch[k] = pitch_of(x);
-        }
-        r.dz = fmax(r.dz, fabs(x[2] - ref->z[k]));
-        r.dpitch = fmax(r.dpitch, fabs(pitch_of(x) - ref->pitch[k]));
-        if (k == ref->n - 1) break;
-        r.steps += frame(w, 1e-3, sub);
-    }
-    r.wall = now_s() - t0;
-    ss_bullet_sub_stats(s, &r.stats);
+    ssBulletSub *s = ss_bullet_sub_create(ss_bullet_world_handle(w), m, &de, &err);
+    SS_CHECK("explicit scheme refused at start-up", s == NULL && err.status == SS_ERR_NUMERIC);
     ss_bullet_sub_destroy(s);
     ss_bullet_world_destroy(w);
-    SS_CHECK("Bullet run completed", r.ok);
-    return r;
 }
 
-static void test_agreement(void)
+/* ---- forces neither accumulate nor vanish across substeps ------------------------------------ */
+
+/* 1 ms frames with 1, 4 and 10 substeps per stepSimulation call: first-order errors e1/n, and n
+ * substeps in one call = n calls of one substep */
+static void test_substeps(void)
 {
     ssScenario sc = ss_default_scenario();
     ssModel *m = model_or_die(&sc);
     int n_surf;
     double peak;
-    Track ref = run_reference(m, 60001, &n_surf, &peak);
-    SS_CHECK("reference surfaces", n_surf > 0);
-    printf("agreement: reference (RK4, 1 ms) surfaces at t = %.3f s, peak |pitch| %.3f deg\n", n_surf * 1e-3, peak / DEG);
-    const double tol_z = 0.01, tol_p = fmax(0.1 * DEG, 0.02 * peak);
-    ssBulletDef def = ss_bullet_default_def();
-    BtRun r[3];
-    const int subs[3] = {1, 2, 4};
-    for (int i = 0; i < 3; i++) {
-        r[i] = run_bullet(m, subs[i], &def, &ref, 0);
-        printf("agreement: Bullet dt = %.3g ms: max |depth diff| %.3e m, max |pitch diff| %.3e deg (%.3g %% of peak); "
-               "%ld substeps in %.3f s = %.1fx real time (per substep: load path %.2f us, adapter mapping/push %.2f us = %.1f %% "
-               "of the wall time, Bullet + harness %.2f us)\n",
-               1.0 / subs[i], r[i].dz, r[i].dpitch / DEG, 100.0 * r[i].dpitch / peak, r[i].steps, r[i].wall,
-               (n_surf * 1e-3) / r[i].wall, 1e6 * r[i].stats.model_time / (double)r[i].steps,
-               1e6 * (r[i].stats.adapter_time - r[i].stats.model_time) / (double)r[i].steps,
-               100.0 * (r[i].stats.adapter_time - r[i].stats.model_time) / r[i].wall,
-               1e6 * (r[i].wall - r[i].stats.adapter_time) / (double)r[i].steps);
-    }
-    SS_CHECK_NEAR("depth within 1 cm of the reference at dt = 1 ms (m)", 0.0, r[0].dz, tol_z);
-    SS_CHECK_NEAR("pitch within max(0.1 deg, 2 % of peak) at dt = 1 ms (rad)", 0.0, r[0].dpitch, tol_p);
-    double oz1 = log2(r[0].dz / r[1].dz), oz2 = log2(r[1].dz / r[2].dz);
-    double op1 = log2(r[0].dpitch / r[1].dpitch), op2 = log2(r[1].dpitch / r[2].dpitch);
-    printf("agreement: observed order, depth %.2f (1 -> 0.5 ms), %.2f (0.5 -> 0.25 ms); pitch %.2f, %.2f\n", oz1, oz2, op1, op2);
-    SS_CHECK_NEAR("first-order convergence in depth (1 -> 0.5 ms)", 1.0, oz1, 0.35);
-    SS_CHECK_NEAR("first-order convergence in pitch (1 -> 0.5 ms)", 1.0, op1, 0.35);
-    SS_CHECK_NEAR("first-order convergence in depth (0.5 -> 0.25 ms)", 1.0, oz2, 0.35);
-    SS_CHECK_NEAR("first-order convergence in pitch (0.5 -> 0.25 ms)", 1.0, op2, 0.35);
-    printf("spectral radius: default boat rho = %.4f at start-up (plain split %.4f, scale %.4f), max %.4f during the rise; "
-           "largest COM move %.3g mm/substep, largest principal-frame turn %.3g mrad/substep\n",
-           r[0].stats.spectral_radius_start, r[0].stats.spectral_radius_unbalanced, r[0].stats.added_mass_scale,
-           r[0].stats.spectral_radius_max, 1e3 * r[0].stats.com_shift_max, 1e3 * r[0].stats.axes_turn_max);
-    SS_CHECK("start-up spectral radius < 1", r[0].stats.spectral_radius_start < 1.0 && r[0].stats.spectral_radius_start > 0.0);
-    SS_CHECK_EQ_INT("no periodic check at or above 1", 0, r[0].stats.spectral_radius_exceeded);
-    SS_CHECK("principal frame turns continuously (< 0.05 rad per substep)", r[0].stats.axes_turn_max < 0.05);
-
+    MotionTrack ref = motion_reference(m, 60001, &n_surf, &peak);
+    const MotionOpts o = motion_default_opts();
+    const ssBulletDef def = ss_bullet_default_def();
     /* (b) 1, 4 and 10 substeps per stepSimulation call */
-    BtRun s1 = run_bullet(m, 1, &def, &ref, 1), s4 = run_bullet(m, 4, &def, &ref, 1), s10 = run_bullet(m, 10, &def, &ref, 1);
+    MotionRun s1 = motion_run(&BULLET_ENGINE, m, 1, &o, &ref, 1), s4 = motion_run(&BULLET_ENGINE, m, 4, &o, &ref, 1),
+              s10 = motion_run(&BULLET_ENGINE, m, 10, &o, &ref, 1);
     double d4 = 0, d10 = 0, p4 = 0, p10 = 0;
     for (int k = 0; k < ref.n; k++) {
-        d4 = fmax(d4, fabs(s4.z[k] - s1.z[k]));
-        d10 = fmax(d10, fabs(s10.z[k] - s1.z[k]));
-        p4 = fmax(p4, fabs(s4.pitch[k] - s1.pitch[k]));
-        p10 = fmax(p10, fabs(s10.pitch[k] - s1.pitch[k]));
+        d4 = fmax(d4, fabs(s4.samples.z[k] - s1.samples.z[k]));
+        d10 = fmax(d10, fabs(s10.samples.z[k] - s1.samples.z[k]));
+        p4 = fmax(p4, fabs(s4.samples.pitch[k] - s1.samples.pitch[k]));
+        p10 = fmax(p10, fabs(s10.samples.pitch[k] - s1.samples.pitch[k]));
     }
     printf("substeps: 1 ms frames with 1/4/10 substeps: depth vs reference %.3e / %.3e / %.3e m, pitch %.3e / %.3e / %.3e deg; "
            "vs 1 substep: depth %.3e / %.3e m (first-order bound %.3e / %.3e), pitch %.3e / %.3e deg\n",
@@ -218,7 +172,7 @@ static void test_agreement(void)
     SS_CHECK("10 substeps within first-order error of 1 substep", d10 <= 1.2 * 0.9 * s1.dz);
     SS_CHECK("pitch: 10 substeps within first-order error", p10 <= 1.2 * s1.dpitch);
     /* n substeps in one call = n calls of one substep each (same dt): per-substep forces */
-    BtRun q4;
+    struct { double dz; } q4;
     {
         ssBulletWorld *w = world_create();
         ssBulletSub *s = sub_or_die(w, m, &def);
@@ -227,7 +181,7 @@ static void test_agreement(void)
         q4.dz = 0;
         for (int k = 0; k < 3000; k++) {
             ss_bullet_sub_state(s, x, &err);
-            q4.dz = fmax(q4.dz, fabs(x[2] - s4.z[k]));
+            q4.dz = fmax(q4.dz, fabs(x[2] - s4.samples.z[k]));
             for (int j = 0; j < 4; j++) frame(w, 0.25e-3, 1);
         }
         ss_bullet_sub_destroy(s);
@@ -235,9 +189,10 @@ static void test_agreement(void)
     }
     printf("substeps: 4 substeps per call vs 4 calls of 0.25 ms (3 s): max depth diff %.3e m\n", q4.dz);
     SS_CHECK_NEAR("4 substeps per call = 4 single-substep calls (m)", 0.0, q4.dz, 1e-9);
-    free(s1.z); free(s1.pitch); free(s4.z); free(s4.pitch); free(s10.z); free(s10.pitch);
-    free(ref.z);
-    free(ref.pitch);
+    motion_track_free(&s1.samples);
+    motion_track_free(&s4.samples);
+    motion_track_free(&s10.samples);
+    motion_track_free(&ref);
     ss_model_destroy(m);
 }
 
@@ -392,172 +347,6 @@ static void test_mass_push(void)
     ss_model_destroy(m);
 }
 
-/* ---- (d) tumbling with a full tensor -------------------------------------------------------- */
-
-static ssScenario tumbling_scenario(int products)
-{
-    ssScenario sc = ss_default_scenario();
-    sc.boat.n_tanks = 0;
-    sc.boat.trim.enabled = 0;
-    sc.boat.propeller.enabled = 0;
-    sc.boat.dry.mass = 500.0;
-    sc.boat.dry.com[0] = 0.05;
-    sc.boat.dry.com[1] = 0.01;
-    sc.boat.dry.com[2] = 0.03;
-    double R[3][3], D[3] = {25.0, 300.0, 310.0}, q[4];
-    ss_quat_from_euler((const double[3]){25 * DEG, 12 * DEG, -20 * DEG}, q);
-    ss_quat_to_matrix(q, R);
-    for (int i = 0; i < 3; i++)
-        for (int j = 0; j < 3; j++) {
-            double v = 0;
-            for (int k = 0; k < 3; k++) v += R[i][k] * D[k] * R[j][k];
-            sc.boat.dry.inertia[i][j] = (products || i == j) ? v : 0.0;
-        }
-    sc.init.position[2] = -200.0; /* in the air: torque-free free fall */
-    const double nu[6] = {1.0, 0.0, 0.0, 1.0, 0.2, -0.25};
-    memcpy(sc.init.nu, nu, sizeof nu);
-    sc.run.stop_on_surface = 0;
-    return sc;
-}
-
-typedef struct Hist {
-    int n;
-    double *x;
-} Hist;
-
-static Hist hist_ref(const ssModel *m, double T)
-{
-    int n = (int)llround(T / 1e-3) + 1;
-    Hist h = {n, calloc((size_t)n * 13, sizeof(double))};
-    ssError err = {0};
-    ssSim *s = ss_sim_create(m, &err);
-    for (int k = 0; k < n; k++) {
-        memcpy(h.x + 13 * k, ss_sim_state(s), 13 * sizeof(double));
-        if (k < n - 1) ss_sim_step(s, 1e-3, &err);
-    }
-    ss_sim_destroy(s);
-    return h;
-}
-
-static Hist hist_bullet(const ssModel *m, double T, int sub, const ssBulletDef *def, double *vmax, int *finite)
-{
-    int n = (int)llround(T / 1e-3) + 1;
-    Hist h = {n, calloc((size_t)n * 13, sizeof(double))};
-    ssBulletWorld *w = world_create();
-    ssBulletSub *s = sub_or_die(w, m, def);
-    ssError err = {0};
-    double x[SS_MAX_STATE];
-    if (vmax) *vmax = 0;
-    if (finite) *finite = 1;
-    for (int k = 0; k < n; k++) {
-        if (ss_bullet_sub_state(s, x, &err) != SS_OK || ss_bullet_sub_error(s, &err) != SS_OK) {
-            if (finite) *finite = 0;
-            break;
-        }
-        memcpy(h.x + 13 * k, x, 13 * sizeof(double));
-        if (vmax)
-            for (int j = 7; j < 13; j++) *vmax = fmax(*vmax, fabs(x[j]));
-        if (k < n - 1) frame(w, 1e-3, sub);
-    }
-    ss_bullet_sub_destroy(s);
-    ss_bullet_world_destroy(w);
-    return h;
-}
-
-static void hist_diff(const Hist *a, const Hist *b, double *dang, double *drate, double *dpos)
-{
-    *dang = *drate = *dpos = 0.0;
-    for (int k = 0; k < a->n; k++) {
-        const double *p = a->x + 13 * k, *q = b->x + 13 * k;
-        double d = fabs(p[3] * q[3] + p[4] * q[4] + p[5] * q[5] + p[6] * q[6]);
-        *dang = fmax(*dang, 2.0 * acos(fmin(1.0, d)));
-        for (int i = 10; i < 13; i++) *drate = fmax(*drate, fabs(p[i] - q[i]));
-        for (int i = 0; i < 3; i++) *dpos = fmax(*dpos, fabs(p[i] - q[i]));
-    }
-}
-
-static void test_tumbling(void)
-{
-    const double T = 5.0;
-    ssScenario sc = tumbling_scenario(1), sd = tumbling_scenario(0);
-    ssModel *m = model_or_die(&sc), *md = model_or_die(&sd);
-    ssBulletDef def = ss_bullet_default_def();
-    def.hull_shape = SS_BULLET_HULL_NONE;
-    Hist ref = hist_ref(m, T), refd = hist_ref(md, T);
-    Hist b1 = hist_bullet(m, T, 1, &def, NULL, NULL), b2 = hist_bullet(m, T, 2, &def, NULL, NULL);
-    double a_d, r_d, p_d, a1, r1, p1, a2, r2, p2;
-    hist_diff(&ref, &refd, &a_d, &r_d, &p_d);
-    hist_diff(&ref, &b1, &a1, &r1, &p1);
-    hist_diff(&ref, &b2, &a2, &r2, &p2);
-    printf("tumbling (5 s in the air, full tensor): Bullet vs reference: attitude %.3e rad, rate %.3e rad/s, position %.3e m at 1 ms; "
-           "%.3e rad, %.3e rad/s at 0.5 ms (order %.2f)\n", a1, r1, p1, a2, r2, log2(a1 / a2));
-    printf("tumbling: dropping the products of inertia changes the reference by %.3f rad, %.3f rad/s (%.0fx the Bullet error)\n",
-           a_d, r_d, a_d / a1);
-    SS_CHECK_NEAR("tumbling: attitude vs reference at 1 ms (rad)", 0.0, a1, 0.05);
-    SS_CHECK_NEAR("tumbling: body rates vs reference at 1 ms (rad/s)", 0.0, r1, 0.05);
-    SS_CHECK_NEAR("tumbling: free fall vs reference = g T dt / 2 (m)", 9.81 * T * 0.5e-3, p1, 2e-3);
-    SS_CHECK("tumbling: the products of inertia matter 20x more than the Bullet error", a_d > 20.0 * a1);
-    SS_CHECK_NEAR("tumbling: first order (attitude error halves with dt)", 1.0, log2(a1 / a2), 0.35);
-    free(ref.x); free(refd.x); free(b1.x); free(b2.x);
-    ss_model_destroy(m);
-    ss_model_destroy(md);
-}
-
-/* ---- (e) added-mass stability --------------------------------------------------------------- */
-
-static void test_added_mass(void)
-{
-    const double ratios[2] = {5.0, 30.0};
-    for (int k = 0; k < 2; k++) {
-        ssScenario sc = ss_default_scenario();
-        sc.boat.propeller.enabled = 0;
-        const double nu[6] = {0.05, 0.03, 0.0, 0.02, 0.01, -0.01};
-        memcpy(sc.init.nu, nu, sizeof nu);
-        sc.boat.hydro.added_mass[1] = ratios[k] * 570.0;
-        sc.boat.hydro.added_mass[2] = ratios[k] * 570.0;
-        sc.run.stop_on_surface = 0;
-        ssModel *m = model_or_die(&sc);
-        const double T = 10.0;
-        Hist ref = hist_ref(m, T);
-        double rise = ref.x[2] - ref.x[13 * (ref.n - 1) + 2];
-        ssBulletDef def = ss_bullet_default_def();
-        def.hull_shape = SS_BULLET_HULL_NONE;
-        ssBulletWorld *w = world_create();
-        ssBulletSub *s = sub_or_die(w, m, &def);
-        ssBulletStats st;
-        ss_bullet_sub_stats(s, &st);
-        ssBulletApplied ap;
-        ss_bullet_sub_applied(s, &ap);
-        ss_bullet_sub_destroy(s);
-        double v1, v2, a, r, dz1, dz2;
-        int f1, f2;
-        Hist h1 = hist_bullet(m, T, 1, &def, &v1, &f1), h2 = hist_bullet(m, T, 2, &def, &v2, &f2);
-        hist_diff(&ref, &h1, &a, &r, &dz1);
-        hist_diff(&ref, &h2, &a, &r, &dz2);
-        printf("added mass A/m = %2.0f: engine mass %.0f kg = %.3f x (m %.0f + alpha %.0f); start-up rho %.3f (plain split %.3f); "
-               "10 s: max |nu| %.3f, rise %.3f m, position diff %.2e m at 1 ms, %.2e m at 0.5 ms\n",
-               ratios[k], ap.split.engine_mass, st.added_mass_scale, ap.mass.mass, ap.split.alpha, st.spectral_radius_start,
-               st.spectral_radius_unbalanced, v1, rise, dz1, dz2);
-        SS_CHECK("added mass: the run stays finite", f1 && f2);
-        SS_CHECK("added mass: start-up rho < 1", st.spectral_radius_start < 1.0);
-        SS_CHECK("added mass: velocities stay bounded (< 2 m/s, 2 rad/s)", v1 < 2.0 && v2 < 2.0);
-        SS_CHECK("added mass: the boat rises", rise > 0.5);
-        SS_CHECK_NEAR("added mass: follows the reference within 3 % of the rise at 1 ms (m)", 0.0, dz1, 0.03 * rise);
-        SS_CHECK_NEAR("added mass: first-order convergence (1 -> 0.5 ms)", 1.0, log2(dz1 / dz2), 0.35);
-        /* the classic explicit scheme is refused by the start-up check */
-        ssBulletDef de = def;
-        de.balance_added_mass = 0;
-        de.added_mass = SS_ADDED_MASS_EXPLICIT;
-        ssError err = {0};
-        s = ss_bullet_sub_create(ss_bullet_world_handle(w), m, &de, &err);
-        SS_CHECK("explicit scheme refused at start-up", s == NULL && err.status == SS_ERR_NUMERIC);
-        ss_bullet_sub_destroy(s);
-        ss_bullet_world_destroy(w);
-        free(ref.x); free(h1.x); free(h2.x);
-        ss_model_destroy(m);
-    }
-}
-
 /* ---- (f) resting on the seabed, blown: lifts off (deactivation disabled) -------------------- */
 
 static void test_seabed_liftoff(void)
@@ -640,63 +429,6 @@ static void test_seabed_liftoff(void)
     ss_model_destroy(m);
 }
 
-/* ---- frames: a y-up world with the sea at y = 2 and an NED-like z-down world ------------- */
-
-static void test_frames(void)
-{
-    ssScenario sc = ss_default_scenario();
-    ssModel *m = model_or_die(&sc);
-    int n_surf;
-    double peak;
-    Track ref = run_reference(m, 3001, &n_surf, &peak);
-    ssBulletDef dz = ss_bullet_default_def();
-    dz.hull_shape = SS_BULLET_HULL_NONE; /* the test worlds' gravity is along z */
-    ssBulletDef dy = dz, dd = dz;
-    dy.frame.up_axis = 1;
-    dy.frame.up_sign = 1;
-    dy.frame.sea_level = 2.0;
-    dd.frame.up_sign = -1;
-    BtRun rz = run_bullet(m, 1, &dz, &ref, 0), ry = run_bullet(m, 1, &dy, &ref, 0), rd = run_bullet(m, 1, &dd, &ref, 0);
-    printf("frames: first 3 s, depth diff to the reference: z-up %.3e, y-up %.3e, z-down %.3e m\n", rz.dz, ry.dz, rd.dz);
-    SS_CHECK_NEAR("y-up world = z-up world (depth diff to reference, m)", rz.dz, ry.dz, 1e-9);
-    SS_CHECK_NEAR("z-down world = z-up world (depth diff to reference, m)", rz.dz, rd.dz, 1e-9);
-    SS_CHECK_NEAR("y-up world = z-up world (pitch diff to reference, rad)", rz.dpitch, ry.dpitch, 1e-9);
-    free(ref.z);
-    free(ref.pitch);
-    ss_model_destroy(m);
-}
-
-/* ---- long run: 10 simulated minutes stay finite --------------------------------------------- */
-
-static void test_long(void)
-{
-    ssScenario sc = ss_default_scenario();
-    ssModel *m = model_or_die(&sc);
-    ssBulletWorld *w = world_create();
-    ssBulletDef def = ss_bullet_default_def();
-    ssBulletSub *s = sub_or_die(w, m, &def);
-    ssError err = {0};
-    double x[SS_MAX_STATE], t0 = now_s(), vmax = 0;
-    int ok = 1;
-    for (long i = 0; i < 600000 && ok; i++) {
-        frame(w, 1e-3, 1);
-        if (i % 1000 == 0) {
-            ok = ss_bullet_sub_error(s, &err) == SS_OK && ss_bullet_sub_state(s, x, &err) == SS_OK;
-            for (int j = 7; j < 13; j++) vmax = fmax(vmax, fabs(x[j]));
-        }
-    }
-    ss_bullet_sub_state(s, x, &err);
-    double rpy[3];
-    ss_quat_to_euler(x + 3, rpy);
-    printf("long run: 600 s at 1 ms in %.1f s wall: finite %d, final depth %.3f m, roll %.1f deg, pitch %.1f deg, max |nu| %.3f\n",
-           now_s() - t0, ok, x[2], rpy[0] / DEG, rpy[1] / DEG, vmax);
-    SS_CHECK("10-minute run stays finite", ok && isfinite(x[2]));
-    SS_CHECK("10-minute run stays bounded", vmax < 5.0);
-    ss_bullet_sub_destroy(s);
-    ss_bullet_world_destroy(w);
-    ss_model_destroy(m);
-}
-
 /* ---- the user's pre-tick callback and the runner --------------------------------------------- */
 
 static void count_cb(void *world, double dt, void *user)
@@ -750,14 +482,15 @@ int main(int argc, char **argv)
 {
     const char *only = argc > 1 ? argv[1] : "";
     if (!strcmp(only, "long")) {
-        test_long();
+        motion_test_long(&BULLET_ENGINE);
         return ss_test_finish("bullet");
     }
-    if (!*only || !strcmp(only, "frames")) test_frames();
-    if (!*only || !strcmp(only, "agreement")) test_agreement();
+    if (!*only || !strcmp(only, "frames")) motion_test_frames(&BULLET_ENGINE);
+    if (!*only || !strcmp(only, "agreement")) motion_test_agreement(&BULLET_ENGINE);
+    if (!*only || !strcmp(only, "substeps")) test_substeps();
     if (!*only || !strcmp(only, "push")) test_mass_push();
-    if (!*only || !strcmp(only, "tumbling")) test_tumbling();
-    if (!*only || !strcmp(only, "addedmass")) test_added_mass();
+    if (!*only || !strcmp(only, "tumbling")) motion_test_tumbling(&BULLET_ENGINE);
+    if (!*only || !strcmp(only, "addedmass")) motion_test_added_mass(&BULLET_ENGINE, added_mass_schemes);
     if (!*only || !strcmp(only, "seabed")) test_seabed_liftoff();
     if (!*only || !strcmp(only, "dispatch")) test_dispatch_and_runner();
     return ss_test_finish("bullet");
