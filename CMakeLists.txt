@@ -6,6 +6,9 @@ project(subsim VERSION 0.1.0 DESCRIPTION "Submarine emergency-surfacing physics 
 option(SUBSIM_SANITIZE "Build everything with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(SUBSIM_WERROR "Treat warnings as errors" ON)
 option(SUBSIM_BUILD_TESTS "Build the CTest suite" ON)
+# Shared libraries by default: a C program (even one using the Bullet adapter, which is C++
+# inside) links them with a plain C linker, and pkg-config needs no --static. OFF: static.
+option(BUILD_SHARED_LIBS "Build the subsim libraries as shared libraries (OFF: static)" ON)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
@@ -39,6 +42,14 @@ if(SUBSIM_SANITIZE)
 endif()
 
 include(GNUInstallDirs)
+if(BUILD_SHARED_LIBS)
+  # calls inside one of our shared libraries stay direct (and inlinable), as in a static build
+  include(CheckCCompilerFlag)
+  check_c_compiler_flag(-fno-semantic-interposition SUBSIM_HAVE_NO_SEMANTIC_INTERPOSITION)
+  if(SUBSIM_HAVE_NO_SEMANTIC_INTERPOSITION)
+    add_compile_options(-fno-semantic-interposition)
+  endif()
+endif()
 if(SUBSIM_BUILD_TESTS)
   enable_testing()
 endif()
@@ -67,7 +78,13 @@ add_subdirectory(examples)
 add_subdirectory(bench)
 add_subdirectory(apps)
 
+# ---- API reference (Doxygen), when doxygen is found ----------------------------------------
+add_subdirectory(docs)
+
 if(SUBSIM_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+
+# ---- cmake --install: headers, libraries, the CLI, the CMake package, pkg-config files -----
+include(cmake/SubsimInstall.cmake)

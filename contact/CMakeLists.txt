@@ -8,7 +8,8 @@ add_library(subsim_contact src/ruler.c)
 add_library(subsim::contact ALIAS subsim_contact)
 target_include_directories(subsim_contact
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(subsim_contact PUBLIC PkgConfig::CCD m)
+# libccd stays behind the C API (no ccd type in subsim_contact.h)
+target_link_libraries(subsim_contact PUBLIC m PRIVATE PkgConfig::CCD)
 
 if(SUBSIM_BUILD_TESTS)
   enable_testing()

@@ -19,7 +19,7 @@ fi
 # finding crashes, not warnings.
 san="-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -Wno-pass-failed"
 cmake -S "$src" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_C_COMPILER="$cc" \
-  -DCMAKE_CXX_COMPILER="$cxx" -DSUBSIM_FUZZ=ON -DSUBSIM_WERROR=OFF -DCMAKE_C_FLAGS="$san" \
+  -DCMAKE_CXX_COMPILER="$cxx" -DBUILD_SHARED_LIBS=OFF -DSUBSIM_FUZZ=ON -DSUBSIM_WERROR=OFF -DCMAKE_C_FLAGS="$san" \
   -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" >"$build.configure.log" 2>&1 ||
   { cat "$build.configure.log" >&2; exit 2; }
 cmake --build "$build" --target fuzz_scenario -j"${JOBS:-2}"
