@@ -1,4 +1,5 @@
-/* subsim_contact: an engine-independent penetration ruler (issue 4: "Penetration measured
+/** @file
+ * subsim_contact: an engine-independent penetration ruler (issue 4: "Penetration measured
  * independently of the engine with libccd ... so ODE and Bullet are judged by the same ruler").
  *
  * A convex piece of the hull is given as its vertex list in the world frame (m), optionally
@@ -18,13 +19,19 @@ extern "C" {
 
 /** A convex piece: n >= 1 vertices v[0..n-1] (world, m) swept by a sphere of radius >= 0. */
 typedef struct ssContactPiece {
+    /** the vertices v[0 .. n-1], world frame, m (not owned; must live during the call) */
     const double (*v)[3];
+    /** number of vertices, >= 1 */
     int n;
+    /** radius of the sweeping sphere, m, >= 0 (0: the polytope itself) */
     double radius;
 } ssContactPiece;
 
 /** An axis-aligned box obstacle, world frame, lo < hi on every axis, m. */
 typedef struct ssContactBox {
+    /** @var ssContactBox::hi
+     *  the box's upper corner, world frame, m (hi > lo on every axis) */
+    /** the box's lower corner, world frame, m */
     double lo[3], hi[3];
 } ssContactBox;
 

@@ -1,4 +1,5 @@
-/* subsim in Bullet: a subsim submarine as one btRigidBody in a btDiscreteDynamicsWorld the USER
+/** @file
+ * subsim in Bullet: a subsim submarine as one btRigidBody in a btDiscreteDynamicsWorld the USER
  * created and owns (their gravity, bodies, constraints). Pure C header: opaque handles, no C++
  * types; the world is passed as `void *` pointing at a btDiscreteDynamicsWorld built with
  * -DBT_USE_DOUBLE_PRECISION (Debian: `pkg-config bullet-float64`).
@@ -46,6 +47,8 @@ extern "C" {
 
 /* ---- a tiny world helper (for C programs; the adapter works in any world) ------------------- */
 
+/** A helper-made Bullet world (opaque): the btDiscreteDynamicsWorld, its broadphase, dispatcher,
+ *  solver and the static bodies added through the helper. Owned by the caller. */
 typedef struct ssBulletWorld ssBulletWorld;
 
 /** A btDiscreteDynamicsWorld (dbvt broadphase, default collision configuration, sequential
@@ -74,6 +77,9 @@ int ss_bullet_world_body_position(const ssBulletWorld *w, int index, double pos[
  *  (SS_ERR_INVALID) if no sub is attached to `world` (set the callback on the world yourself
  *  then: the first sub keeps it). */
 typedef void (*ssBulletPreTick)(void *world, double dt, void *user);
+/** Sets (cb != NULL) or removes (cb == NULL) the user's pre-tick callback of `world` (a
+ *  btDiscreteDynamicsWorld* with at least one sub; see ssBulletPreTick). SS_OK, or
+ *  SS_ERR_INVALID when no sub is attached to the world. */
 ssStatus ss_bullet_set_user_pretick(void *world, ssBulletPreTick cb, void *user, ssError *err);
 /** The world user pointer the user had set (Bullet's getWorldUserInfo returns the dispatcher
  *  while subs exist); the plain getWorldUserInfo() when no sub is attached. */
@@ -81,6 +87,7 @@ void *ss_bullet_world_user_info(void *world);
 
 /* ---- the submarine ------------------------------------------------------------------------- */
 
+/** Collision shape of the pressure hull (the casing and the sail are boxes). */
 typedef enum ssBulletHullShape {
     SS_BULLET_HULL_CONVEX = 0,  /**< btConvexHullShape of rings of the body of revolution (equal-
                                      area polygons, like the ODE adapter's) (default) */
@@ -89,11 +96,13 @@ typedef enum ssBulletHullShape {
                                      happy, with collision response disabled) */
 } ssBulletHullShape;
 
+/** Acceleration used for the explicit added-mass residual (as ssOdeAccel). */
 typedef enum ssBulletAccel {
     SS_BULLET_ACCEL_PREVIOUS = 0,  /**< previous substep's acceleration (default; right in contact) */
     SS_BULLET_ACCEL_PREDICTED = 1  /**< the model's own solve (free flight only, engines.md) */
 } ssBulletAccel;
 
+/** How the submarine goes into the Bullet world. Start from ss_bullet_default_def(). */
 typedef struct ssBulletDef {
     ssWorldFrame frame;           /**< up axis and sea level of the engine world (default z up, 0) */
     ssAddedMassScheme added_mass; /**< default SS_ADDED_MASS_SPLIT */
@@ -108,8 +117,11 @@ typedef struct ssBulletDef {
     int collision_mask;           /**< addRigidBody mask (default -1: all) */
 } ssBulletDef;
 
+/** The defaults given at each ssBulletDef field (z up, sea at z = 0, balanced split, convex). */
 ssBulletDef ss_bullet_default_def(void);
 
+/** A subsim submarine in a Bullet world (opaque): its btRigidBody and shapes, the load path's
+ *  memory and the states Bullet does not integrate. Owned by the caller; one thread at a time. */
 typedef struct ssBulletSub ssBulletSub;
 
 /** Creates the body at the model's initial state and adds it to `world` (a
@@ -124,14 +136,19 @@ void ss_bullet_sub_destroy(ssBulletSub *sub);
 /** The first error met inside a substep (the pre-tick callback cannot return one); SS_OK if
  *  none. After an error the sub stops applying loads until ss_bullet_sub_clear_error. */
 ssStatus ss_bullet_sub_error(const ssBulletSub *sub, ssError *err);
+/** Forgets the recorded substep error (and the acceleration history): the sub applies loads
+ *  again from the next substep. NULL: no-op. */
 void ss_bullet_sub_clear_error(ssBulletSub *sub);
 
-/** sim.h's state vector (ss_model_state_size entries) from the body now. */
+/** sim.h's state vector (ss_model_state_size entries) from the body now: position of O (NED),
+ *  quaternion FRD->NED, nu about O; the propeller integral and the blow states from the sub.
+ *  SS_ERR_INVALID for a NULL sub, SS_ERR_NUMERIC if the body holds non-finite values. */
 ssStatus ss_bullet_sub_state(const ssBulletSub *sub, double x[SS_MAX_STATE], ssError *err);
 /** Puts the body at state x (current mass properties kept); restarts the acceleration history. */
 ssStatus ss_bullet_sub_set_state(ssBulletSub *sub, const double *x, ssError *err);
 /** The sub's clock: the time of the next substep, s. */
 double ss_bullet_sub_time(const ssBulletSub *sub);
+/** Sets the sub's clock, s (finite; SS_ERR_INVALID otherwise). */
 ssStatus ss_bullet_sub_set_time(ssBulletSub *sub, double t, ssError *err);
 /** The load path at the current body state and clock (evaluated afresh). */
 ssStatus ss_bullet_sub_loads(ssBulletSub *sub, ssLoads *out, ssError *err);
@@ -139,6 +156,7 @@ ssStatus ss_bullet_sub_loads(ssBulletSub *sub, ssLoads *out, ssError *err);
  *  On error nothing changes. */
 ssStatus ss_bullet_sub_set_mass(ssBulletSub *sub, const ssMassProps *mp, const double ma[6][6],
                                 ssError *err);
+/** Forgets the previous-substep acceleration (call after teleporting the body yourself). */
 void ss_bullet_sub_reset_history(ssBulletSub *sub);
 /** The btRigidBody* of the hull (its user pointer is the sub). */
 void *ss_bullet_sub_body(const ssBulletSub *sub);
@@ -159,12 +177,14 @@ typedef struct ssBulletContacts {
                                   (a point just outside contact, distance > 0, can still take an
                                   impulse), engine world, N */
 } ssBulletContacts;
+/** The hull's contacts after the last stepSimulation, into out (see ssBulletContacts). */
 void ss_bullet_sub_contacts(const ssBulletSub *sub, ssBulletContacts *out);
 /** The vertices of the hull's collision shape in the engine world now (convex hull vertices,
  *  box corners; capsule: its end caps' extreme points), for a geometric penetration measure.
  *  Writes at most max points to pts and returns the total count (may exceed max). */
 int ss_bullet_sub_shape_points(const ssBulletSub *sub, double (*pts)[3], int max);
 
+/** What the adapter last pushed into the body and applied (ss_bullet_sub_applied()). */
 typedef struct ssBulletApplied {
     ssMassProps mass;              /**< the boat's true mass properties (FRD) */
     ssAddedMassSplit split;        /**< the split in the body */
@@ -174,17 +194,27 @@ typedef struct ssBulletApplied {
     double com_b[3];               /**< COM relative to O, engine hull axes, m */
     double bullet_mass;            /**< 1 / getInvMass() */
     double bullet_inertia_world[3][3]; /**< inverse of getInvInertiaTensorWorld() */
+    /** last force applied, engine world, N (torque_w: last torque, engine world, N m) */
     double force_w[3], torque_w[3];/**< last applied, engine world */
+    /** acceleration used for the residual, FRD (m/s^2, rad/s^2) */
     double nudot[6];
     int flags;                     /**< btRigidBody::getFlags() */
     int activation_state;          /**< btCollisionObject::getActivationState() (4 = disabled) */
 } ssBulletApplied;
+/** Copies what the adapter last pushed and applied into out (diagnostics, tests). */
 void ss_bullet_sub_applied(const ssBulletSub *sub, ssBulletApplied *out);
 
+/** Counters and extremes of a sub's run so far (ss_bullet_sub_stats(); as ssOdeStats). */
 typedef struct ssBulletStats {
     long steps;                        /**< substeps done */
-    double spectral_radius_start, spectral_radius_unbalanced, added_mass_scale;
+    /** @var ssBulletStats::spectral_radius_unbalanced
+     *  rho at creation of the plain scheme (scale 1) */
+    /** rho(M_E^-1 M_res) at creation (after balancing) */
+    double spectral_radius_start, spectral_radius_unbalanced, added_mass_scale; /**< the
+                                            engine-body scale in use (1 = no balancing) */
+    /** largest rho of the periodic checks (and creation) */
     double spectral_radius_max;
+    /** periodic checks with rho >= max_spectral_radius */
     long spectral_radius_exceeded;
     double com_shift_max;              /**< largest COM move in one push, m */
     double axes_turn_max;              /**< largest principal-frame turn in one push, rad */
@@ -192,6 +222,7 @@ typedef struct ssBulletStats {
                                             path included) */
     double model_time;                 /**< of which inside ss_model_derivs (the load path), s */
 } ssBulletStats;
+/** Copies the sub's counters into out. */
 void ss_bullet_sub_stats(const ssBulletSub *sub, ssBulletStats *out);
 
 #ifdef __cplusplus

@@ -1,4 +1,5 @@
-/* The Bullet engine as the CLI's runner sees it (apps/runner.h, RunnerEngine): each instance owns
+/** @file
+ * The Bullet engine as the CLI's runner sees it (apps/runner.h, RunnerEngine): each instance owns
  * a Bullet world made by ss_bullet_world_create (gravity 0, z up, sea at z = 0; nothing else in
  * it but the scenario's obstacles, if any) and one subsim submarine (subsim_bullet.h) at the model's initial state.
  *
@@ -14,11 +15,21 @@
 extern "C" {
 #endif
 
+/** A runner for the model (see above): its own Bullet world, obstacles and submarine at the
+ *  model's initial state. The model must outlive the runner.
+ *  @return the runner (owned by the caller: ss_bullet_runner_destroy()), or NULL with err filled
+ *          (SS_ERR_NOMEM, or ss_bullet_sub_create()'s error). */
 void *ss_bullet_runner_create(const ssModel *model, ssError *err);
+/** Destroys the runner, its submarine and its world. NULL: no-op. */
 void ss_bullet_runner_destroy(void *self);
+/** One step of dt seconds (> 0): one internal substep of dt. Errors: a bad dt (SS_ERR_INVALID),
+ *  the error recorded inside the substep (ss_bullet_sub_error()) or of ss_bullet_sub_state(). */
 ssStatus ss_bullet_runner_step(void *self, double dt, ssError *err);
+/** The runner's clock, s (ss_bullet_sub_time()). */
 double ss_bullet_runner_time(const void *self);
+/** sim.h's state vector after the last step (owned by the runner, valid until the next step). */
 const double *ss_bullet_runner_state(const void *self);
+/** The load path at the current state and clock (ss_bullet_sub_loads()). */
 ssStatus ss_bullet_runner_loads(void *self, ssLoads *out, ssError *err);
 /** Contact statistics of the run so far with the scenario's obstacles (the ice as a static box,
  *  the seabed as a static plane, in the runner's world; same meaning as sim.h's ssContactStats

@@ -1,4 +1,5 @@
-/* subsim in ODE: a subsim submarine as one ODE rigid body in a world the USER created and owns.
+/** @file
+ * subsim in ODE: a subsim submarine as one ODE rigid body in a world the USER created and owns.
  *
  * The user keeps everything ODE: dInitODE2/dCloseODE (this library never calls them and keeps
  * no global state), the world (its gravity, ERP/CFM, damping defaults, other bodies and
@@ -87,6 +88,7 @@ typedef enum ssOdeAccel {
                                      static contact loads), engines.md */
 } ssOdeAccel;
 
+/** How the submarine goes into the ODE world. Start from ss_ode_default_def(). */
 typedef struct ssOdeDef {
     ssWorldFrame frame;           /**< up axis and sea level of the engine world (default z up,
                                        sea at 0) */
@@ -120,8 +122,11 @@ typedef struct ssOdeDef {
     double contact_mu;            /**< Coulomb friction coefficient, >= 0 (default 0.5) */
 } ssOdeDef;
 
+/** The defaults given at each ssOdeDef field (z up, sea at z = 0, balanced split, convex hull). */
 ssOdeDef ss_ode_default_def(void);
 
+/** A subsim submarine in an ODE world (opaque): its body, geoms, the load path's memory and the
+ *  states ODE does not integrate. Owned by the caller; one thread at a time. */
 typedef struct ssOdeSub ssOdeSub;
 
 /** Creates the body (in `world`, at the model's initial state mapped to the engine frame) and
@@ -135,7 +140,10 @@ ssOdeSub *ss_ode_sub_create(dWorldID world, dSpaceID space, const ssModel *model
 /** Destroys the body and geoms (not the world, space or model). NULL is a no-op. */
 void ss_ode_sub_destroy(ssOdeSub *sub);
 
-/** Call before every dWorldStep(world, dt) (see above). dt > 0, s. */
+/** Call before every dWorldStep(world, dt) (see above). dt > 0, s. No allocation.
+ *  @return SS_OK; SS_ERR_INVALID (NULL sub, bad dt, mass properties an engine cannot take);
+ *          SS_ERR_NUMERIC (a non-finite body state, a failing load path, a non-finite wrench).
+ *          On an error no force has been added for this step and the clock has not advanced. */
 ssStatus ss_ode_sub_prestep(ssOdeSub *sub, double dt, ssError *err);
 
 /** sim.h's state vector (ss_model_state_size entries, at most SS_MAX_STATE) from the body now:
@@ -178,7 +186,9 @@ int ss_ode_sub_shape_points(const ssOdeSub *sub, double (*out)[3], int max);
 /** Forgets the previous-step acceleration (call after teleporting the body yourself). */
 void ss_ode_sub_reset_history(ssOdeSub *sub);
 
+/** The hull's ODE body (owned by the sub: do not destroy it; its origin is the COM). */
 dBodyID ss_ode_sub_body(const ssOdeSub *sub);
+/** Number of geoms of the sub (0 with SS_ODE_HULL_NONE, else 1 to SS_ODE_MAX_GEOMS). */
 int ss_ode_sub_geom_count(const ssOdeSub *sub);
 /** Geom i (0 = hull, then casing and sail when present); 0 if out of range. dGeomGetData of
  *  every geom and dBodyGetData of the body return the ssOdeSub pointer. */
@@ -196,8 +206,10 @@ typedef struct ssOdeApplied {
     double torque_w[3];           /**< last torque added, engine world, N m */
     double nudot[6];              /**< acceleration used for the residual, FRD (m/s^2, rad/s^2) */
 } ssOdeApplied;
+/** Copies what the adapter last pushed and applied into out (diagnostics, tests). */
 void ss_ode_sub_applied(const ssOdeSub *sub, ssOdeApplied *out);
 
+/** Counters and extremes of a sub's run so far (ss_ode_sub_stats()). */
 typedef struct ssOdeStats {
     long steps;                     /**< presteps done */
     double spectral_radius_start;   /**< rho(M_E^-1 M_res) at creation (after balancing) */
@@ -212,6 +224,7 @@ typedef struct ssOdeStats {
                                          (ss_model_derivs -> ss_model_loads), s; the adapter's
                                          own cost is adapter_time - model_time */
 } ssOdeStats;
+/** Copies the sub's counters into out. */
 void ss_ode_sub_stats(const ssOdeSub *sub, ssOdeStats *out);
 
 /** rho(M_E^-1 M_res) of the split now in the body. */

@@ -1,4 +1,5 @@
-/* The ODE engine as the CLI's runner sees it (apps/runner.h, RunnerEngine): each instance owns
+/** @file
+ * The ODE engine as the CLI's runner sees it (apps/runner.h, RunnerEngine): each instance owns
  * an ODE world (world gravity off: the hull's weight is applied by subsim; nothing else lives in
  * it), a simple space holding the hull's geoms, and one subsim submarine (subsim_ode.h) at the
  * model's initial state, z up, sea at z = 0. ODE is initialised per instance (dInitODE2 in
@@ -20,13 +21,24 @@
 extern "C" {
 #endif
 
+/** A runner for the model (see above): its own ODE world, space, obstacles and submarine at the
+ *  model's initial state. The model must outlive the runner.
+ *  @return the runner (owned by the caller: ss_ode_runner_destroy()), or NULL with err filled
+ *          (SS_ERR_NOMEM, or ss_ode_sub_create()'s error). */
 void *ss_ode_runner_create(const ssModel *model, ssError *err);
+/** Destroys the runner, its submarine, obstacles, space and world (dCloseODE). NULL: no-op. */
 void ss_ode_runner_destroy(void *self);
+/** One step of dt seconds (> 0): prestep, collisions, dWorldStep. Errors of
+ *  ss_ode_sub_prestep() / ss_ode_sub_state() (SS_ERR_INVALID, SS_ERR_NUMERIC). */
 ssStatus ss_ode_runner_step(void *self, double dt, ssError *err);
+/** The runner's clock, s (ss_ode_sub_time()). */
 double ss_ode_runner_time(const void *self);
+/** sim.h's state vector after the last step (owned by the runner, valid until the next step). */
 const double *ss_ode_runner_state(const void *self);
+/** The load path at the current state and clock (ss_ode_sub_loads()). */
 ssStatus ss_ode_runner_loads(void *self, ssLoads *out, ssError *err);
 
+/** Most contact points generated per geom pair in the runner's collision callback. */
 #define SS_ODE_RUNNER_MAX_CONTACTS 16
 
 /** Contact statistics so far (sim.h); final_net_buoyancy evaluates the loads now. Returns 1 if

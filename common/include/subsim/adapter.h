@@ -1,4 +1,5 @@
-/* The engine-independent part of every engine adapter (ODE today, Bullet next): pure C11 + libm,
+/** @file
+ * The engine-independent part of every engine adapter (ODE today, Bullet next): pure C11 + libm,
  * no engine header. Four things, each in one place:
  *
  *   1. World-frame mapping. The engine's world is the user's: any axis may point up and the calm
@@ -120,13 +121,17 @@ ssStatus ss_frame_map_init(ssFrameMap *map, const ssWorldFrame *frame, double ne
 /** Free vectors (forces, velocities, angular velocities): engine world <-> NED. The same
  *  functions map engine body axes <-> FRD body axes. out may not alias in. */
 void ss_frame_vec_to_ned(const ssFrameMap *map, const double v_engine[3], double v_ned[3]);
+/** The inverse of ss_frame_vec_to_ned(): v_engine = C^T v_ned. out may not alias in. */
 void ss_frame_vec_from_ned(const ssFrameMap *map, const double v_ned[3], double v_engine[3]);
 /** Points: engine world <-> NED (with the offset). out may not alias in. */
 void ss_frame_pos_to_ned(const ssFrameMap *map, const double p_engine[3], double p_ned[3]);
+/** The inverse of ss_frame_pos_to_ned(): p_engine = C^T (p_ned - o), m. out may not alias in. */
 void ss_frame_pos_from_ned(const ssFrameMap *map, const double p_ned[3], double p_engine[3]);
 /** Orientations (quaternion body->world, w x y z): engine (engine body axes -> engine world) <->
  *  subsim (FRD -> NED). Unit in, unit out; out may not alias in. */
 void ss_frame_quat_to_ned(const ssFrameMap *map, const double q_engine[4], double q_ned[4]);
+/** The inverse of ss_frame_quat_to_ned(): FRD -> NED quaternion to the engine's body -> world
+ *  quaternion. Unit in, unit out; out may not alias in. */
 void ss_frame_quat_from_ned(const ssFrameMap *map, const double q_ned[4], double q_engine[4]);
 /** A body tensor (inertia, kg m^2) in FRD axes -> engine body axes: C^T I C. */
 void ss_frame_tensor_from_frd(const ssFrameMap *map, const double I_frd[3][3],
@@ -163,6 +168,7 @@ ssStatus ss_massprops_check(const ssMassProps *mp, const char *what, ssError *er
 /* Added-mass split                                                                           */
 /* ---------------------------------------------------------------------------------------- */
 
+/** How the added mass M_A reaches an engine body (see "Added mass split" above). */
 typedef enum ssAddedMassScheme {
     SS_ADDED_MASS_SPLIT = 0,    /**< engines.md: fold alpha and A_rot into the engine body, apply
                                      the residual explicitly (default; stable to A/m = 30) */
@@ -171,7 +177,10 @@ typedef enum ssAddedMassScheme {
                                      direction exceeds ~the body mass; for comparison and tests */
 } ssAddedMassScheme;
 
+/** The result of ss_added_mass_split(): the engine body (mass, inertia) and the residual applied
+ *  explicitly, all about the COM in FRD body axes (see "Added mass split" above). A plain value. */
 typedef struct ssAddedMassSplit {
+    /** the scheme used */
     ssAddedMassScheme scheme;
     double scale;                /**< s: the engine body is s times the scheme's (1 = as is) */
     ssMassProps rigid;           /**< the boat's mass properties the split was made for (FRD) */

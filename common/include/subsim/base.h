@@ -1,4 +1,5 @@
-/* subsim — submarine emergency-surfacing physics for rigid-body engines.
+/** @file
+ * subsim — submarine emergency-surfacing physics for rigid-body engines.
  *
  * Conventions (they hold for every quantity in common/ unless a field comment says otherwise):
  *   - SI units: m, kg, s, N, N·m, rad, Pa, kg/m^3. Degrees appear only at the user interface
@@ -23,8 +24,11 @@
 extern "C" {
 #endif
 
+/** Major version of the library (the CMake package is compatible within one major version). */
 #define SUBSIM_VERSION_MAJOR 0
+/** Minor version of the library. */
 #define SUBSIM_VERSION_MINOR 1
+/** Patch version of the library. */
 #define SUBSIM_VERSION_PATCH 0
 
 /** Result codes of every public function. */

@@ -1,4 +1,5 @@
-/* Ballast blowing: how fast the water leaves a main ballast tank (physics.md §6).
+/** @file
+ * Ballast blowing: how fast the water leaves a main ballast tank (physics.md §6).
  *
  * Two models, one per tank:
  *   1. Prescribed discharge (the seed paper's case: tank 1 empties over 0-4 s, tank 2 over
@@ -83,6 +84,7 @@ extern "C" {
 /* Prescribed discharge                                                                        */
 /* ------------------------------------------------------------------------------------------ */
 
+/** Time profile of a prescribed discharge (ssBlowScheduleDef::profile). */
 typedef enum ssBlowProfile {
     SS_BLOW_PROFILE_LINEAR = 0, /**< mass falls linearly from t_start to t_end (the paper's case);
                                      the rate jumps at both ends */
@@ -101,6 +103,8 @@ typedef struct ssBlowScheduleDef {
 
 /** Defaults: 0-4 s (the paper's tank 1), to empty, LINEAR. */
 ssBlowScheduleDef ss_default_blow_schedule(void);
+/** Checks a schedule (finite times, t_end_s > t_start_s, mass_end_kg >= 0, a known profile):
+ *  SS_OK or SS_ERR_INVALID naming the field and value. */
 ssStatus ss_blow_schedule_validate(const ssBlowScheduleDef *def, ssError *err);
 
 /** Water mass at time t, kg: mass_start before t_start, mass_end_kg after t_end, the profile in
@@ -162,7 +166,10 @@ typedef struct ssBlowPressureDef {
     double vent_open_time_s;       /**< time the vent opens, s (default 0; used if area > 0) */
 } ssBlowPressureDef;
 
+/** The representative defaults described at the top of this file and at each field. */
 ssBlowPressureDef ss_default_blow_pressure_def(void);
+/** Checks every field against the range given in its comment: SS_OK or SS_ERR_INVALID naming
+ *  the field and value. */
 ssStatus ss_blow_pressure_validate(const ssBlowPressureDef *def, ssError *err);
 
 /** State of one tank's blow (what the caller integrates). */
@@ -193,7 +200,9 @@ typedef struct ssBlowRates {
     double dm_b;        /**< dm_b/dt = -G, kg/s */
     double dm_a;        /**< dm_a/dt = G - G_vent - G_out, kg/s */
     double dV_a;        /**< dV_a/dt = Q, m^3/s (water outflow; negative = inflow) */
+    /** flask pressure, Pa absolute (T_b: its temperature, K) */
     double p_b, T_b;    /**< flask pressure (Pa) and temperature (K) */
+    /** tank-air pressure, Pa absolute (T_a: its temperature, K) */
     double p_a, T_a;    /**< tank-air pressure (Pa) and temperature (K) */
     double G;           /**< valve mass flow flask -> tank, kg/s (>= 0) */
     double G_vent;      /**< vent mass flow tank -> sea, kg/s (>= 0) */
@@ -255,6 +264,9 @@ typedef struct ssBlowQuasiSteady {
     double dp;    /**< flood-hole pressure difference, Pa */
 } ssBlowQuasiSteady;
 
+/** The quasi-steady blow described above (ssBlowQuasiSteady) for flask gas mass m_b (kg) at time
+ *  t (s) in the environment env. SS_ERR_INVALID (naming the field and value) for bad
+ *  arguments. No allocation; thread-safe. */
 ssStatus ss_blow_quasi_steady(const ssBlowPressureDef *def, double m_b, double t,
                               const ssBlowEnv *env, ssBlowQuasiSteady *out, ssError *err);
 

@@ -1,4 +1,5 @@
-/* Hull geometry of a submarine: a body of revolution (elliptical bow, parallel middle body,
+/** @file
+ * Hull geometry of a submarine: a body of revolution (elliptical bow, parallel middle body,
  * tail cone) plus casing, sail and X-stern planes, in the BODY frame (FRD, see base.h).
  *
  * Body origin O: on the hull axis, at mid-length (length/2 aft of the nose tip), so the nose
@@ -30,6 +31,8 @@ typedef struct ssFinDef {
                                 (the sail), +-pi/4 and +-3pi/4 = the X-stern planes */
 } ssFinDef;
 
+/** Hull definition: body of revolution, casing, sail, X-stern planes and the volume-cell grid,
+ *  body frame FRD (origin O on the axis at mid-length). Start from ss_default_hull_def(). */
 typedef struct ssHullDef {
     /* body of revolution */
     double length;         /**< overall length, m (BB2 1/20: 3.51) */
@@ -55,6 +58,7 @@ typedef struct ssHullDef {
     /* X-stern: four planes. NOT part of the volume model (thin: ~0.3 % of the displacement,
        below the cell size); they matter for the hydrodynamics only. */
     int n_stern_fins;      /**< 0 or 4 */
+    /** the X-stern planes, stern_fins[0 .. n_stern_fins-1] used (dihedrals +-pi/4, +-3pi/4) */
     ssFinDef stern_fins[4];
     /* volume-cell grid over the hull's bounding box, for displaced volume and CB */
     int grid[3];           /**< cells along body x, y, z over the bounding box of the solid
@@ -62,7 +66,10 @@ typedef struct ssHullDef {
                                 ~2.0 x 1.2 x 1.3 cm for BB2 at 1/20 (see hull.c) */
 } ssHullDef;
 
+/** The MARIN BB2 at 1/20 (see the top of this file and hull.c for each value). */
 ssHullDef ss_default_hull_def(void);
+/** Checks the definition (positive, finite sizes; bow + tail within the length; casing above
+ *  the hull; fins; grid). SS_OK, or SS_ERR_INVALID naming the field and value. */
 ssStatus ss_hull_validate(const ssHullDef *def, ssError *err);
 
 /** Radius of the body of revolution at body station x, m (0 outside [-L/2, L/2], and 0 if the
@@ -77,8 +84,13 @@ double ss_hull_wetted_area(const ssHullDef *def);
  *  body of revolution + casing + sail), immutable after creation. */
 typedef struct ssHull ssHull;
 
+/** Validates def and voxelises the solid on def->grid (all allocation happens here).
+ *  @return the hull, owned by the caller (ss_hull_destroy()), or NULL with err filled
+ *          (SS_ERR_INVALID naming the field, SS_ERR_NOMEM). def is copied. */
 ssHull *ss_hull_create(const ssHullDef *def, ssError *err);
+/** Frees a hull. NULL is a no-op. */
 void ss_hull_destroy(ssHull *hull);
+/** The hull's copy of its definition (NULL for a NULL hull). */
 const ssHullDef *ss_hull_def(const ssHull *hull);
 /** The solid (body of revolution + casing + sail; stern planes excluded) cut by the line parallel
  *  to body axis `axis` (0 = x, 1 = y, 2 = z) through the point whose other two body coordinates
@@ -103,12 +115,19 @@ double ss_hull_volume(const ssHull *hull, double cb[3]);
  *  (cut columns x column cross-section). With nothing submerged, cb is set to the fully
  *  submerged CB (a placeholder: the buoyancy is 0). */
 typedef struct ssSubmergence {
+    /** submerged (displaced) volume, m^3 */
     double volume;
+    /** centre of buoyancy (centroid of the submerged part), m, body frame */
     double cb[3];
+    /** waterplane area: the free-surface area of the cut, m^2 */
     double waterplane_area;
+    /** volume / fully submerged volume, 0..1 */
     double fraction;
 } ssSubmergence;
 
+/** Fills out with the submerged part of the hull below the sea plane z = sea_z (world NED, m),
+ *  for the attitude R (body -> world, row-major) and the world depth z_origin of O (m); see
+ *  ssSubmergence. No allocation; thread-safe. SS_ERR_INVALID for NULL or non-finite arguments. */
 ssStatus ss_hull_submergence(const ssHull *hull, const double R[3][3], double z_origin,
                              double sea_z, ssSubmergence *out, ssError *err);
 

@@ -1,4 +1,5 @@
-/* Hydrodynamic loads on the hull: added mass and the velocity-dependent wrench, either by the
+/** @file
+ * Hydrodynamic loads on the hull: added mass and the velocity-dependent wrench, either by the
  * Karasuno physically based model extended to 6DOF (physics.md §4) or by a Taylor-series
  * (derivative) model.
  *
@@ -46,6 +47,7 @@ extern "C" {
 #define SS_HYDRO_CASING_STATIONS 8  /**< strip stations along the casing */
 #define SS_HYDRO_MAX_FINS 5         /**< the sail + four stern planes */
 
+/** Which hydrodynamic model ss_hydro_loads() evaluates. */
 typedef enum ssHydroModel {
     SS_HYDRO_KARASUNO = 0, /**< physically based model (default) */
     SS_HYDRO_TAYLOR = 1    /**< Taylor-series derivative model */
@@ -147,9 +149,11 @@ typedef struct ssHydroFin {
 
 /** Built hydrodynamic model: immutable, no heap, shareable between threads. */
 typedef struct ssHydro {
+    /** the model evaluated (ssHydroDef::model) */
     ssHydroModel model;
     double rho;                   /**< water density, kg/m^3 */
     double nu;                    /**< kinematic viscosity, m^2/s */
+    /** hull length L, m (the reference length of the derivatives); diameter: D, m */
     double length, diameter;      /**< hull L, D, m (the reference length of the derivatives) */
     double volume;                /**< volume scaling the k-factors, m^3 */
     double x_centroid;            /**< body x of the body-of-revolution centroid: the spheroid's
@@ -177,7 +181,9 @@ typedef struct ssHydro {
 
     int has_sail;                 /**< nonzero: fin[0] is the sail */
     int n_fins;                   /**< appendages in fin[] (sail first, then the planes) */
+    /** the appendages fin[0 .. n_fins-1] as the hydrodynamics sees them */
     ssHydroFin fin[SS_HYDRO_MAX_FINS];
+    /** normal-force drag coefficient of the fins (ssHydroDef::fin_crossflow_cd) */
     double fin_crossflow_cd;
 
     double wetted_area;           /**< friction area, m^2: hull of revolution + 2 x span x chord of
@@ -186,7 +192,10 @@ typedef struct ssHydro {
     double form_factor;           /**< (1+k) */
 
     double taylor[SS_DERIV_COUNT];/**< Taylor derivatives used (non-dimensional) */
-    double taylor_xuu, taylor_kv, taylor_kp;
+    /** @var ssHydro::taylor_kv
+     *  K'v used by the Taylor model (ssHydroDef::taylor_kv, resolved) */
+    /** X'u|u| used by the Taylor model (ssHydroDef::taylor_xuu, resolved) */
+    double taylor_xuu, taylor_kv, taylor_kp; /**< K'p used by the Taylor model (resolved) */
 } ssHydro;
 
 /** The parts of the hydrodynamic wrench, about O, body axes (N, N m), already scaled by the
@@ -201,6 +210,7 @@ typedef struct ssHydroTerms {
     double sail[6];       /**< sail: lift + induced drag + cross-flow drag */
     double planes[6];     /**< the stern planes together */
     double taylor[6];     /**< Taylor model (its only part; zero in the Karasuno model) */
+    /** the sum of all parts: the hydrodynamic wrench */
     double total[6];
 } ssHydroTerms;
 

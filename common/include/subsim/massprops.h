@@ -1,4 +1,5 @@
-/* Mass composition of the boat: dry hull + ballast water, by the parallel-axis theorem
+/** @file
+ * Mass composition of the boat: dry hull + ballast water, by the parallel-axis theorem
  * (seed paper §3.2, Eq. 9-10), the paper's three inertia conditions (Eq. 11, physics.md §2) and
  * the 6x6 rigid-body mass matrix about the body origin O (physics.md §3).
  *

@@ -1,4 +1,5 @@
-/* The submarine model and the reference simulator: scenario definition (plain structs, no file
+/** @file
+ * The submarine model and the reference simulator: scenario definition (plain structs, no file
  * format), the one load path shared by the reference integrator and the engine adapters, and
  * the RK4 / adaptive reference integrators.
  *
@@ -24,8 +25,13 @@
 extern "C" {
 #endif
 
+/** Most ballast tanks a boat may have (ssBoatDef::tanks). */
 #define SS_MAX_TANKS 8
+/** Length of the state vector without the pressure-blow states: position (3), quaternion (4),
+ *  nu (6) and the propeller controller's integral (1). */
 #define SS_STATE_FIXED 14
+/** Largest state vector: SS_STATE_FIXED plus three blow states per tank (pressure mode). Size
+ *  arrays passed as `x` with it. */
 #define SS_MAX_STATE (SS_STATE_FIXED + 3 * SS_MAX_TANKS)
 
 /** One ballast tank placed in the boat. */
@@ -66,19 +72,27 @@ typedef struct ssTrimDef {
     double net_buoyancy;         /**< buoyancy minus weight at t = 0, N (default 0: neutral) */
 } ssTrimDef;
 
+/** The boat: hull, trim, hydrodynamics, dry mass, ballast tanks and propeller (body frame FRD,
+ *  origin O on the hull axis at mid-length; hull.h). */
 typedef struct ssBoatDef {
+    /** hull geometry (hull.h); default BB2 at 1/20 */
     ssHullDef hull;
+    /** automatic trim of the dry boat (used when trim.enabled) */
     ssTrimDef trim;
+    /** hydrodynamic coefficients (hydro.h) */
     ssHydroDef hydro;
     ssMassProps dry;             /**< the boat without ballast-tank water: mass kg, CG (body,
                                       m), inertia about the CG (kg m^2, full tensor) */
     int n_tanks;                 /**< 0..SS_MAX_TANKS */
+    /** the ballast tanks, tanks[0 .. n_tanks-1] used (default: two, the paper's) */
     ssTankPlacement tanks[SS_MAX_TANKS];
+    /** propeller and its speed controller */
     ssPropellerDef propeller;
     int jet_thrust;              /**< nonzero: add the reaction of the expelled water jet
                                       (-sum mdot_e v_e); default 0 (off), physics.md §3 */
 } ssBoatDef;
 
+/** The environment: sea water, gravity, atmosphere, sea level and current (world NED). */
 typedef struct ssEnvDef {
     double water_density;        /**< kg/m^3 (default 1025) */
     double gravity;              /**< m/s^2 (default 9.81) */
@@ -88,19 +102,29 @@ typedef struct ssEnvDef {
     double kinematic_viscosity;  /**< m^2/s (default 1.19e-6, sea water at 15 C) */
 } ssEnvDef;
 
+/** How the ballast water leaves the tanks (blow.h). SS_BLOW_SCHEDULE: each tank's prescribed
+ *  discharge (ssTankPlacement::schedule; the paper's case, the default); SS_BLOW_PRESSURE: the
+ *  pressure-driven blow (ssTankPlacement::pressure), three more states per tank. */
 typedef enum ssBlowMode { SS_BLOW_SCHEDULE = 0, SS_BLOW_PRESSURE = 1 } ssBlowMode;
+/** The reference integrator of ss_sim_step(). SS_INTEGRATOR_RK4: classic fixed-step RK4 (the
+ *  default); SS_INTEGRATOR_ADAPTIVE: Dormand-Prince 5(4) with error control (ssRunDef::rtol,
+ *  ssRunDef::atol). */
 typedef enum ssIntegrator { SS_INTEGRATOR_RK4 = 0, SS_INTEGRATOR_ADAPTIVE = 1 } ssIntegrator;
 
+/** The initial state of the boat (the body origin O, world NED, body axes FRD). */
 typedef struct ssInitDef {
     double position[3];          /**< world NED position of O, m (z = depth; default 0,0,10) */
     double rpy[3];               /**< roll, pitch, yaw, rad (default 0) */
     double nu[6];                /**< u v w (m/s), p q r (rad/s), body (default 1,0,0,0,0,0) */
 } ssInitDef;
 
+/** How a run is integrated, output and stopped. */
 typedef struct ssRunDef {
     double duration;             /**< s (default 60) */
     double dt;                   /**< fixed step (RK4) / output step (adaptive), s (default 1e-3) */
     ssIntegrator integrator;     /**< default RK4 */
+    /** adaptive integrator: relative tolerance (default 1e-9) and, in atol, the absolute
+     *  tolerance (default 1e-12, in the state's units) */
     double rtol, atol;           /**< adaptive tolerances (defaults 1e-9, 1e-12) */
     double output_dt;            /**< output interval, s (default 0.01; rounded to steps) */
     ssCondition condition;       /**< the paper's mass condition 1..3 (default 3) */
@@ -118,7 +142,9 @@ typedef struct ssIceDef {
                                       (> 0; default 1.0) */
     double thickness;            /**< ice thickness, m (> 0; default 1.0); the top is at
                                       underside_depth - thickness (may stand above the sea) */
+    /** world NED north extent of the sheet: x_min < x_max, m (default -50, 50) */
     double x_min, x_max;         /**< world NED north extent of the sheet, m (default -50, 50) */
+    /** world NED east extent of the sheet: y_min < y_max, m (default -50, 50) */
     double y_min, y_max;         /**< world NED east extent of the sheet, m (default -50, 50) */
 } ssIceDef;
 
@@ -131,7 +157,9 @@ typedef struct ssSeabedDef {
 
 /** Static obstacles the boat can touch. Default: none. */
 typedef struct ssObstaclesDef {
+    /** a static ice sheet above the boat (default: disabled) */
     ssIceDef ice;
+    /** a flat seabed below the boat (default: disabled) */
     ssSeabedDef seabed;
 } ssObstaclesDef;
 
@@ -150,33 +178,65 @@ typedef struct ssContactStats {
     double final_net_buoyancy;   /**< buoyancy minus weight after the last step, N */
 } ssContactStats;
 
+/** A complete scenario: the boat, its environment, the blow, the initial state, the run and the
+ *  obstacles. A plain value (no pointers, copy freely); start from ss_default_scenario() and
+ *  change fields, or load a file with subsim_io/scenario_io.h. SI units throughout. */
 typedef struct ssScenario {
+    /** label for outputs, NUL-terminated (default "bb2_emergency_rise") */
     char name[64];
+    /** the submarine */
     ssBoatDef boat;
+    /** sea, gravity, atmosphere */
     ssEnvDef env;
+    /** prescribed or pressure-driven blow (default SS_BLOW_SCHEDULE) */
     ssBlowMode blow_mode;
+    /** initial position, attitude and velocity */
     ssInitDef init;
+    /** integration, output and stopping */
     ssRunDef run;
-    ssObstaclesDef obstacles;    /**< default: none */
+    ssObstaclesDef obstacles;    /**< static obstacles (contact scenarios); default: none */
 } ssScenario;
 
 /** The seed paper's case with our documented representative values (see sim.c): BB2 at 1/20,
- *  two tanks, straight and level at 1 m/s, tank 1 blown over 0-4 s and tank 2 over 4-8 s. */
+ *  two tanks, straight and level at 1 m/s, tank 1 blown over 0-4 s and tank 2 over 4-8 s.
+ *  Every field is set (a complete, valid scenario). Thread-safe. */
 ssScenario ss_default_scenario(void);
-/** Checks every field (ranges, finiteness, tanks inside the hull and not overlapping). */
+/** Checks every field (ranges, finiteness, tanks inside the hull and not overlapping).
+ *  @return SS_OK, or SS_ERR_INVALID with err naming the first offending field (e.g.
+ *          "boat.tanks[1].position") and its value; SS_ERR_NOMEM if a geometry check could not
+ *          allocate. No side effects; thread-safe. */
 ssStatus ss_scenario_validate(const ssScenario *sc, ssError *err);
 
 /* ------------------------------------------------------------------------------------------ */
 /* Model: built once, immutable, shareable between threads                                     */
 /* ------------------------------------------------------------------------------------------ */
 
+/** The built model of a scenario (opaque): tank cell models, hull volume model, hydrodynamics and
+ *  the trimmed dry boat. Immutable after ss_model_create(); share one between threads and between
+ *  any number of simulators and engine subs. */
 typedef struct ssModel ssModel;
 
+/** Builds the model of a scenario: validates it (ss_scenario_validate()), copies it, voxelises
+ *  every tank and the hull and builds the hydrodynamics (all allocation happens here; the grids
+ *  ssTankDef::grid and ssHullDef::grid set the cost).
+ *  @param sc   the scenario; copied, need not outlive the model
+ *  @param err  filled on failure (may be NULL)
+ *  @return the model, owned by the caller (free with ss_model_destroy()), or NULL with err
+ *          filled: SS_ERR_INVALID for an invalid scenario (the field and value), SS_ERR_NOMEM
+ *          for a grid over its memory cap or a failed allocation, or the code of the failing
+ *          build step. Thread-safe. */
 ssModel *ss_model_create(const ssScenario *sc, ssError *err);
+/** Frees a model and everything it owns. NULL is a no-op. Destroy the simulators and engine subs
+ *  that use it first. */
 void ss_model_destroy(ssModel *model);
+/** The model's copy of its scenario (valid while the model lives). */
 const ssScenario *ss_model_scenario(const ssModel *model);
+/** Tank i's cell model (0 <= i < boat.n_tanks), or NULL when i is out of range; owned by the
+ *  model. */
 const ssTank *ss_model_tank(const ssModel *model, int i);
+/** The hull's volume model (owned by the model). */
 const ssHull *ss_model_hull(const ssModel *model);
+/** The built hydrodynamic model (owned by the model). */
 const ssHydro *ss_model_hydro(const ssModel *model);
 /** The dry boat used by the model (after the automatic trim when enabled), body frame. */
 const ssMassProps *ss_model_dry(const ssModel *model);
@@ -187,6 +247,7 @@ void ss_model_initial_state(const ssModel *model, double *x);
 
 /** Mutable per-simulation memory of the load path (tank warm starts). Zero-initialise. */
 typedef struct ssWork {
+    /** warm start of each tank's level search (tank.h ssTankCache) */
     ssTankCache tank_cache[SS_MAX_TANKS];
 } ssWork;
 
@@ -220,13 +281,25 @@ typedef struct ssLoads {
 
 /** THE load path: mass properties (volume-cell tanks composed in the run's condition), hull
  *  submergence, hydrostatics, hydrodynamics, propulsion and the blow, at time t and state x.
- *  Used by the reference integrator and by the engine adapters alike. No allocation. */
+ *  Used by the reference integrator and by the engine adapters alike. No allocation.
+ *  @param model  the model (const: thread-safe for distinct work structs)
+ *  @param work   this simulation's mutable memory (zero-initialised before the first call;
+ *                one per simulation, not shared between threads)
+ *  @param t      time, s (the blow schedule's clock)
+ *  @param x      the state, ss_model_state_size() entries (layout at the top of this file)
+ *  @param out    every load at (t, x), body frame FRD about O unless a field says otherwise
+ *  @param err    filled on failure (may be NULL)
+ *  @return SS_OK; SS_ERR_NUMERIC for a non-finite state or trouble in a tank evaluation (err
+ *          names the state component or the tank); SS_ERR_INVALID for bad arguments. */
 ssStatus ss_model_loads(const ssModel *model, ssWork *work, double t, const double *x,
                         ssLoads *out, ssError *err);
 
 /** State derivative dx/dt for the reference integrators: solves
  *  (M_RB + M_A) nu_dot = tau_ext - C_RB(nu) nu with the instantaneous mass properties (no
- *  mdot*v term: the water leaves with the hull's local velocity, physics.md §3). */
+ *  mdot*v term: the water leaves with the hull's local velocity, physics.md §3).
+ *  Arguments as ss_model_loads(); dxdt receives ss_model_state_size() entries; loads (may be
+ *  NULL) receives the loads at (t, x). SS_ERR_NUMERIC also when M_RB + M_A is not positive
+ *  definite. No allocation. */
 ssStatus ss_model_derivs(const ssModel *model, ssWork *work, double t, const double *x,
                          double *dxdt, ssLoads *loads, ssError *err);
 
@@ -234,22 +307,41 @@ ssStatus ss_model_derivs(const ssModel *model, ssWork *work, double t, const dou
 /* Reference simulator                                                                         */
 /* ------------------------------------------------------------------------------------------ */
 
+/** A reference simulation (opaque): the state, the clock and the integrator's memory of one run
+ *  of a model. Used from one thread at a time. */
 typedef struct ssSim ssSim;
 
+/** A simulator at the model's initial state (ss_model_initial_state()) and t = 0, integrating
+ *  with the scenario's run.integrator. The model must outlive the simulator.
+ *  @return the simulator, owned by the caller (ss_sim_destroy()), or NULL with err filled
+ *          (SS_ERR_INVALID for a NULL model, SS_ERR_NOMEM). */
 ssSim *ss_sim_create(const ssModel *model, ssError *err);
+/** Frees a simulator (not its model). NULL is a no-op. */
 void ss_sim_destroy(ssSim *sim);
 /** Advances by dt: one RK4 step, or the adaptive integrator (Dormand-Prince 5(4) with error
- *  control, stopping exactly at t + dt and at the blow schedule's breakpoints). */
+ *  control, stopping exactly at t + dt and at the blow schedule's breakpoints). No allocation.
+ *  @param sim  the simulator
+ *  @param dt   step, s (> 0, finite)
+ *  @param err  filled on failure (may be NULL)
+ *  @return SS_OK; SS_ERR_INVALID for a bad dt; SS_ERR_NUMERIC when the load path fails (a
+ *          non-finite state, ...) or the adaptive step size underflows. After an RK4 failure the
+ *          state and the clock are those before the call. */
 ssStatus ss_sim_step(ssSim *sim, double dt, ssError *err);
+/** The simulator's clock, s. */
 double ss_sim_time(const ssSim *sim);
+/** The current state (ss_model_state_size() entries, layout at the top of this file); the
+ *  pointer stays valid for the simulator's life, the values change with every step. */
 const double *ss_sim_state(const ssSim *sim);
-/** Loads at the current state (for outputs). */
+/** Loads at the current state and clock (for outputs; errors as ss_model_loads()). */
 ssStatus ss_sim_loads(ssSim *sim, ssLoads *out, ssError *err);
-/** Accepted / rejected steps of the adaptive integrator (diagnostics). */
+/** Accepted / rejected steps of the integrator so far (RK4 counts every step as accepted);
+ *  either pointer may be NULL. Diagnostics. */
 void ss_sim_counters(const ssSim *sim, long *accepted, long *rejected);
 
 /** Euler angles (ZYX, rad) of a body->world quaternion (w,x,y,z). */
 void ss_quat_to_euler(const double q[4], double rpy[3]);
+/** The unit body->world quaternion (w, x, y, z) of ZYX Euler angles rpy = (roll, pitch, yaw),
+ *  rad: R = Rz(yaw) Ry(pitch) Rx(roll). */
 void ss_quat_from_euler(const double rpy[3], double q[4]);
 /** Row-major rotation matrix (body->world) of a unit quaternion. */
 void ss_quat_to_matrix(const double q[4], double R[3][3]);

@@ -1,4 +1,5 @@
-/* Ballast-tank water mass properties: the volume-cell ("voxel") model of the seed paper, a fast
+/** @file
+ * Ballast-tank water mass properties: the volume-cell ("voxel") model of the seed paper, a fast
  * column evaluator for production, the paper's rotate-and-sort method as a reference, and exact
  * evaluators for the primitive shapes.
  *
@@ -21,6 +22,7 @@ extern "C" {
 /* Shapes                                                                                      */
 /* ------------------------------------------------------------------------------------------ */
 
+/** The kind of a tank shape (ssShape::type). */
 typedef enum ssShapeType {
     SS_SHAPE_BOX = 0,      /**< rectangular box, edges along the tank axes */
     SS_SHAPE_CYLINDER = 1, /**< circular cylinder, axis along tank x, y or z */
@@ -52,6 +54,7 @@ typedef struct ssShapeOps {
 
 /** A tank shape. Fill with ss_shape_box() / ss_shape_cylinder(), or set type CUSTOM with ops. */
 typedef struct ssShape {
+    /** which of the fields below apply */
     ssShapeType type;
     double size[3];            /**< BOX: full edge lengths Lx, Ly, Lz, m */
     double radius;             /**< CYLINDER: radius, m */
@@ -61,7 +64,11 @@ typedef struct ssShape {
     const void *ops_self;      /**< CUSTOM: first argument of the callbacks */
 } ssShape;
 
+/** A BOX shape of full edge lengths lx, ly, lz (m) along the tank axes, centred on the tank
+ *  origin. Not validated here (ss_shape_validate(), ss_tank_create()). */
 ssShape ss_shape_box(double lx, double ly, double lz);
+/** A CYLINDER shape of the given radius and length (m) along tank axis `axis` (0 = x, 1 = y,
+ *  2 = z), centred on the tank origin. Not validated here. */
 ssShape ss_shape_cylinder(double radius, double length, int axis);
 
 /** Checks a shape's parameters (positive, finite). */
@@ -93,6 +100,7 @@ typedef struct ssWaterProps {
 
 /** Tank definition. Start from ss_default_tank_def() and set the shape. */
 typedef struct ssTankDef {
+    /** the tank's shape in tank axes (default a 1 m cube: set it) */
     ssShape shape;
     int grid[3];               /**< cells along tank x, y, z over the bounding box; default
                                     50 x 100 x 100 (the paper's resolution) */
@@ -102,6 +110,8 @@ typedef struct ssTankDef {
                                     (ss_tank_evaluate_sort) needs — N cells of memory; default 0 */
 } ssTankDef;
 
+/** Defaults: a 1 m cube (replace the shape), grid 50 x 100 x 100, density 1025 kg/m^3, memory
+ *  cap 2 GiB, no sort reference. */
 ssTankDef ss_default_tank_def(void);
 
 /** Opaque, immutable after creation; safe to share between threads. */
@@ -122,8 +132,10 @@ size_t ss_tank_memory_estimate(const ssTankDef *def);
  *  Returns NULL and fills err on invalid definitions or when the memory estimate exceeds
  *  def->max_memory_bytes (the message gives the estimate). */
 ssTank *ss_tank_create(const ssTankDef *def, ssError *err);
+/** Frees a tank (the caller owns what ss_tank_create() returns). NULL is a no-op. */
 void ss_tank_destroy(ssTank *tank);
 
+/** The tank's copy of its definition (NULL for a NULL tank). */
 const ssTankDef *ss_tank_def(const ssTank *tank);
 /** Capacity (exact shape volume), m^3; the cells are scaled so a full tank holds exactly this. */
 double ss_tank_capacity(const ssTank *tank);

@@ -1,4 +1,5 @@
-/* Result files of a run: a results directory that appears complete or not at all, the CSV
+/** @file
+ * Result files of a run: a results directory that appears complete or not at all, the CSV
  * tables (trajectory.csv, tanks.csv), summary.json and the plots (gnuplot, PNG). */
 #ifndef SUBSIM_IO_RESULTS_H
 #define SUBSIM_IO_RESULTS_H
@@ -11,11 +12,14 @@
 extern "C" {
 #endif
 
-/** A results directory written atomically: everything goes into "<dir>.partial-<pid>" and
- *  ss_results_commit() swaps it into place (an existing <dir> is replaced whole, never
- *  half-overwritten). After an interruption the partial directory stays, clearly named. */
+/** A results directory written atomically: everything goes into `DIR.partial-PID` and
+ *  ss_results_commit() swaps it into place (an existing `DIR` is replaced whole, never
+ *  half-overwritten). After an interruption the partial directory stays, clearly named.
+ *  Not thread-safe for one directory; the functions below report errors as -1 with a message. */
 typedef struct ssResultsDir {
+    /** the directory the results end up in (`DIR`), NUL-terminated */
     char final_dir[1024];
+    /** the directory written meanwhile (`DIR.partial-PID`), NUL-terminated */
     char partial_dir[1100];
 } ssResultsDir;
 
@@ -38,7 +42,9 @@ int ss_mkdirs(const char *path);
 void ss_write_trajectory_header(FILE *f);
 /** One trajectory row at time t from the state and its loads. */
 void ss_write_trajectory_row(FILE *f, double t, const double *x, const ssLoads *L);
+/** The tanks.csv header (one row per tank and output time). */
 void ss_write_tanks_header(FILE *f);
+/** The tanks.csv rows at time t: each tank of sc with its water from the loads L. */
 void ss_write_tanks_rows(FILE *f, double t, const ssScenario *sc, const ssLoads *L);
 
 /** One run's curves for the plots. */

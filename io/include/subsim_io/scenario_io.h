@@ -1,4 +1,5 @@
-/* Scenario files: YAML (libyaml) <-> ssScenario (subsim/sim.h), driven by ONE table of keys.
+/** @file
+ * Scenario files: YAML (libyaml) <-> ssScenario (subsim/sim.h), driven by ONE table of keys.
  *
  * The file format, "subsim-scenario/1", is documented in docs/scenario-format.md, which is
  * generated from the same table (ss_scenario_format_markdown), so the two cannot drift.
@@ -34,6 +35,7 @@ extern "C" {
 typedef struct ssIoError {
     ssStatus status;     /**< same as the return value */
     char file[256];      /**< the file name as given ("--set" for an override) */
+    /** 1-based line in the file (column: 1-based column); 0 = not tied to a position */
     int line, column;    /**< 1-based position in the file; 0 = not tied to a position */
     char key[128];       /**< key path, e.g. "boat.tanks[1].radius_m" ("" = the whole file) */
     char message[768];   /**< the complete one-line message, ready to print, e.g.
