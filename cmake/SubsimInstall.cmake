@@ -37,6 +37,10 @@ if(TARGET subsim_bullet)
   # build, like the adapter: say so on the target itself (PkgConfig::BULLET carries the same flag
   # as a compile option), so find_package and pkg-config consumers both get it.
   target_compile_definitions(subsim_bullet PUBLIC BT_USE_DOUBLE_PRECISION)
+  # a static libsubsim_bullet.a is C++ inside: a C program linking it needs the C++ runtime
+  if(NOT BUILD_SHARED_LIBS)
+    target_link_libraries(subsim_bullet INTERFACE $<INSTALL_INTERFACE:stdc++>)
+  endif()
 endif()
 
 # ---- libraries: names, ABI version, run paths -----------------------------------------------
@@ -145,7 +149,7 @@ subsim_pkgconfig(subsim-common LIB subsim
   LIBS_PRIVATE -lm)
 subsim_pkgconfig(subsim-io LIB subsim_io
   DESCRIPTION "subsim scenario files (YAML, subsim-scenario/1) and result files"
-  REQUIRES subsim-common REQUIRES_PRIVATE yaml-0.1 jansson)
+  REQUIRES subsim-common REQUIRES_PRIVATE yaml-0.1 jansson LIBS_PRIVATE -lm)
 if(TARGET subsim_contact)
   subsim_pkgconfig(subsim-contact LIB subsim_contact
     DESCRIPTION "subsim's engine-independent penetration ruler (libccd)"

@@ -7,7 +7,8 @@
 #                       CMake project) with find_package(subsim CONFIG) against that prefix:
 #                       common (+ io), ode, bullet (the engines when built).
 #   consumer_pkgconfig  compiles every consumer's main.c with
-#                       cc ... $(pkg-config --cflags --libs subsim-<c>) against the prefix.
+#                       cc ... $(pkg-config --cflags --libs subsim-<c>) against the prefix
+#                       (--static for a static build, -DBUILD_SHARED_LIBS=OFF).
 # In the ASan tree (SUBSIM_SANITIZE) the consumers are compiled with the same -fsanitize flags;
 # the installed package and .pc files carry -fsanitize=... on the link line (a sanitised library
 # cannot be linked without the runtime), so the consumers really run instrumented.
@@ -38,6 +39,7 @@ function(subsim_consumer_test name mode)
                    "-DCFLAGS=${SUBSIM_CONSUMER_CFLAGS}"
                    -DLIBDIR=${CMAKE_INSTALL_LIBDIR}
                    -DBINDIR=${CMAKE_INSTALL_BINDIR}
+                   -DSHARED=${BUILD_SHARED_LIBS}
                    -P ${PROJECT_SOURCE_DIR}/tests/consumer/run_consumer.cmake)
   set_tests_properties(${name} PROPERTIES LABELS install TIMEOUT 300)
 endfunction()

@@ -1,6 +1,6 @@
 # Driver of the installed-package tests (cmake -P; see consumer_tests.cmake). Arguments:
 #   MODE=install|cmake|pkgconfig  ROOT (work dir)  BUILD_DIR  SOURCE_DIR  CONSUMERS (a,b,c)
-#   CONSUMER (MODE=cmake)  C_COMPILER  GENERATOR  CFLAGS  LIBDIR  BINDIR
+#   CONSUMER (MODE=cmake)  C_COMPILER  GENERATOR  CFLAGS  LIBDIR  BINDIR  SHARED (ON/OFF)
 cmake_minimum_required(VERSION 3.18)
 
 set(PREFIX ${ROOT}/prefix)
@@ -110,7 +110,11 @@ elseif(MODE STREQUAL "pkgconfig")
     else()
       set(modules subsim-${c})
     endif()
-    run("pkg-config ${modules}" ${PKG_CONFIG_EXE} --cflags --libs ${modules})
+    set(static "")
+    if(NOT SHARED)
+      set(static --static)   # static libraries: their own dependencies go on the link line
+    endif()
+    run("pkg-config ${modules}" ${PKG_CONFIG_EXE} ${static} --cflags --libs ${modules})
     string(STRIP "${run_output}" flags)
     if(c STREQUAL "bullet" AND NOT flags MATCHES "-DBT_USE_DOUBLE_PRECISION")
       message(FATAL_ERROR "pkg-config --cflags subsim-bullet lacks -DBT_USE_DOUBLE_PRECISION: ${flags}")
@@ -122,7 +126,7 @@ elseif(MODE STREQUAL "pkgconfig")
         ${CFLAGS_LIST} ${SOURCE_DIR}/tests/consumer/${c}/main.c -o ${exe} ${flags_list}
         -Wl,-rpath,${PREFIX}/${LIBDIR})
     run("running ${c} (pkg-config build)" ${CMAKE_COMMAND} -E env --unset=LD_LIBRARY_PATH ${exe})
-    message(STATUS "cc main.c $(pkg-config --cflags --libs ${modules}) = ${flags}\n${run_output}")
+    message(STATUS "cc main.c $(pkg-config ${static} --cflags --libs ${modules}) = ${flags}\n${run_output}")
   endforeach()
 else()
   message(FATAL_ERROR "MODE must be install, cmake or pkgconfig (got '${MODE}')")
