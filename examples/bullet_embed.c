@@ -7,6 +7,8 @@
  * callback still runs, ss_bullet_set_user_pretick) and, in every internal substep, pushes the
  * submarine's mass, inertia (principal frame + compound shape) and centre of mass and applies
  * the hydrostatic, hydrodynamic and propeller loads.
+ * Build against an installed subsim (README: "Use subsim in your own program"), a C compiler is
+ * enough:  cc -std=c11 bullet_embed.c -o bullet_embed $(pkg-config --cflags --libs subsim-bullet)
  * Run: ./bullet_embed [seconds]   (default 20)
  */
 #include <stdio.h>

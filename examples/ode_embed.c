@@ -3,8 +3,9 @@
  * The world, the space, the gravity, the other bodies and the collision callback are all yours;
  * subsim adds one rigid body (the submarine) and, before every dWorldStep, pushes its mass,
  * inertia tensor and centre of mass (the ballast water moves and drains) and applies the
- * hydrostatic, hydrodynamic and propeller loads. Build: see examples/CMakeLists.txt, or
- *   cc ode_embed.c $(pkg-config --cflags --libs ode) -lsubsim_ode -lsubsim -lm
+ * hydrostatic, hydrodynamic and propeller loads. Build: see examples/CMakeLists.txt, or, against
+ * an installed subsim (README: "Use subsim in your own program"),
+ *   cc -std=c11 ode_embed.c -o ode_embed $(pkg-config --cflags --libs subsim-ode)
  * Run: ./ode_embed [seconds]   (default 20)
  */
 #include <math.h>
