@@ -4,7 +4,8 @@
  * model's initial state, z up, sea at z = 0. ODE is initialised per instance (dInitODE2 in
  * create, dCloseODE in destroy; ODE counts the calls, so instances may coexist).
  *
- * step(dt) = ss_ode_sub_prestep + dSpaceCollide + dWorldStep(dt) + dJointGroupEmpty. When the
+ * step(dt) = ss_ode_sub_prestep + dSpaceCollide + dWorldStep(dt) + dJointGroupEmpty (or
+ * dWorldQuickStep(dt) instead of dWorldStep, chosen at creation: ssOdeRunnerOptions). When the
  * scenario has obstacles (sim.h ssObstaclesDef) they are static geoms in the space (the ice a
  * box, the seabed a plane) and the collision callback joins the hull's geoms to them with contact
  * joints whose surface comes from ss_ode_sub_contact_surface (softness from the hull's engine
@@ -20,6 +21,35 @@
 extern "C" {
 #endif
 
+/** The stepper the runner calls after the collision pass. */
+typedef enum ssOdeRunnerStepper {
+    SS_ODE_RUNNER_WORLDSTEP = 0, /**< dWorldStep: dense, exact LCP (default; engines.md) */
+    SS_ODE_RUNNER_QUICKSTEP = 1  /**< dWorldQuickStep: iterative SOR-LCP, quickstep_iterations
+                                      sweeps (ODE's SOR factor 1.3 kept); in free motion (no
+                                      joints) it integrates like dWorldStep, in contact the
+                                      contact forces carry its iteration error */
+} ssOdeRunnerStepper;
+
+/** Default QuickStep sweeps: ODE's own default is 20; 20 settles the resting ice contact of
+ *  scenarios/ice_surfacing.yaml to within 0.1 % of the net buoyancy (README "Compare
+ *  integrators"). */
+#define SS_ODE_RUNNER_QUICKSTEP_ITERATIONS 20
+/** Allowed range of ssOdeRunnerOptions.quickstep_iterations. */
+#define SS_ODE_RUNNER_QUICKSTEP_MAX_ITERATIONS 10000
+
+typedef struct ssOdeRunnerOptions {
+    ssOdeRunnerStepper stepper;  /**< default SS_ODE_RUNNER_WORLDSTEP */
+    int quickstep_iterations;    /**< QuickStep only: 1..SS_ODE_RUNNER_QUICKSTEP_MAX_ITERATIONS
+                                      (dWorldSetQuickStepNumIterations); default
+                                      SS_ODE_RUNNER_QUICKSTEP_ITERATIONS */
+} ssOdeRunnerOptions;
+
+/** dWorldStep, QuickStep iterations SS_ODE_RUNNER_QUICKSTEP_ITERATIONS. */
+ssOdeRunnerOptions ss_ode_runner_default_options(void);
+/** As ss_ode_runner_create with a stepper choice (opt NULL: the defaults). SS_ERR_INVALID for
+ *  an unknown stepper or iterations out of range. */
+void *ss_ode_runner_create_with(const ssModel *model, const ssOdeRunnerOptions *opt, ssError *err);
+/** ss_ode_runner_create_with(model, NULL, err): dWorldStep. */
 void *ss_ode_runner_create(const ssModel *model, ssError *err);
 void ss_ode_runner_destroy(void *self);
 ssStatus ss_ode_runner_step(void *self, double dt, ssError *err);

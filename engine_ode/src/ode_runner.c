@@ -19,6 +19,7 @@ enum { OBST_ICE = 0, OBST_SEABED = 1, N_OBST = 2 };
 typedef struct OdeRunner {
     dWorldID world;
     dSpaceID space;
+    ssOdeRunnerOptions opt;
     ssOdeSub *sub;
     double x[SS_MAX_STATE];
     /* contact */
@@ -191,8 +192,8 @@ static double ruler_penetration(const OdeRunner *r, int np)
 #endif
 }
 
-/* After dWorldStep: contact forces from the joint feedback, penetration from the ruler (the
- * geometric measure when the ruler is not built in). */
+/* After the step (dWorldStep or dWorldQuickStep): contact forces from the joint feedback,
+ * penetration from the ruler (the geometric measure when the ruler is not built in). */
 static void contact_measure(OdeRunner *r)
 {
     double f[N_OBST][3] = {{0}};
@@ -237,8 +238,35 @@ static void contact_measure(OdeRunner *r)
     r->stats.final_contact_force = r->force_now;
 }
 
-void *ss_ode_runner_create(const ssModel *model, ssError *err)
+ssOdeRunnerOptions ss_ode_runner_default_options(void)
 {
+    ssOdeRunnerOptions o;
+    memset(&o, 0, sizeof o);
+    o.stepper = SS_ODE_RUNNER_WORLDSTEP;
+    o.quickstep_iterations = SS_ODE_RUNNER_QUICKSTEP_ITERATIONS;
+    return o;
+}
+
+void *ss_ode_runner_create(const ssModel *model, ssError *err) { return ss_ode_runner_create_with(model, NULL, err); }
+
+void *ss_ode_runner_create_with(const ssModel *model, const ssOdeRunnerOptions *opt, ssError *err)
+{
+    const ssOdeRunnerOptions o = opt ? *opt : ss_ode_runner_default_options();
+    if ((o.stepper != SS_ODE_RUNNER_WORLDSTEP && o.stepper != SS_ODE_RUNNER_QUICKSTEP) ||
+        (o.stepper == SS_ODE_RUNNER_QUICKSTEP &&
+         (o.quickstep_iterations < 1 || o.quickstep_iterations > SS_ODE_RUNNER_QUICKSTEP_MAX_ITERATIONS))) {
+        if (err) {
+            err->status = SS_ERR_INVALID;
+            snprintf(err->field, sizeof err->field, "integrator");
+            if (o.stepper != SS_ODE_RUNNER_WORLDSTEP && o.stepper != SS_ODE_RUNNER_QUICKSTEP)
+                snprintf(err->message, sizeof err->message, "ODE runner: unknown stepper %d", (int)o.stepper);
+            else
+                snprintf(err->message, sizeof err->message,
+                         "ODE runner: QuickStep iterations %d out of range (expected 1..%d)", o.quickstep_iterations,
+                         SS_ODE_RUNNER_QUICKSTEP_MAX_ITERATIONS);
+        }
+        return NULL;
+    }
     OdeRunner *r = calloc(1, sizeof *r);
     if (!r) {
         if (err) {
@@ -252,6 +280,8 @@ void *ss_ode_runner_create(const ssModel *model, ssError *err)
     r->world = dWorldCreate();
     r->space = dSimpleSpaceCreate(0);
     dWorldSetGravity(r->world, 0, 0, 0);
+    r->opt = o;
+    if (o.stepper == SS_ODE_RUNNER_QUICKSTEP) dWorldSetQuickStepNumIterations(r->world, o.quickstep_iterations);
     ssOdeDef def = ss_ode_default_def();
     r->sub = ss_ode_sub_create(r->world, r->space, model, &def, err);
     if (!r->sub || ss_ode_sub_state(r->sub, r->x, err) != SS_OK || setup_obstacles(r, model, &def, err) != SS_OK) {
@@ -277,11 +307,13 @@ ssStatus ss_ode_runner_step(void *self, double dt, ssError *err)
             return r->cb_status;
         }
     }
-    if (!dWorldStep(r->world, dt)) {
+    const int quick = r->opt.stepper == SS_ODE_RUNNER_QUICKSTEP;
+    if (!(quick ? dWorldQuickStep(r->world, dt) : dWorldStep(r->world, dt))) {
         if (err) {
             err->status = SS_ERR_NOMEM;
             snprintf(err->field, sizeof err->field, "engine");
-            snprintf(err->message, sizeof err->message, "dWorldStep failed (out of memory for its work area)");
+            snprintf(err->message, sizeof err->message, "%s failed (out of memory for its work area)",
+                     quick ? "dWorldQuickStep" : "dWorldStep");
         }
         return SS_ERR_NOMEM;
     }
