@@ -2,9 +2,17 @@
  * a Bullet world made by ss_bullet_world_create (gravity 0, z up, sea at z = 0; nothing else in
  * it but the scenario's obstacles, if any) and one subsim submarine (subsim_bullet.h) at the model's initial state.
  *
- * step(dt) = stepSimulation(dt, 1, dt): exactly one internal substep of dt, in which the adapter's
- * pre-tick dispatcher applies the loads. state() points at the instance's copy of sim.h's state
- * vector, refreshed by create and step. No Bullet or C++ type appears here. */
+ * step(dt) = stepSimulation(dt, N, dt/N) with N = ssBulletRunnerOptions.substeps (default 1):
+ * exactly N internal substeps of dt/N, in each of which the adapter's pre-tick dispatcher applies
+ * the loads. For N > 1 the runner makes the N substeps as N calls stepSimulation(dt/N, 1, dt/N):
+ * Bullet's own accumulator would, for some (dt, N), lose a substep to rounding (dt 0.001 s,
+ * N 61: 0.001 / (0.001 / 61) < 61 in double precision, so every frame takes 60), and in this world
+ * (gravity 0, no kinematic bodies, the hull's forces set afresh in every substep) the N calls make
+ * the same internal steps as one call (engine_bullet/tests/test_bullet.c checks it). state()
+ * points at the instance's copy of sim.h's state vector, refreshed by create and step. The
+ * contact statistics are taken after every internal substep (contact_steps counts substeps; the
+ * peak force and the deepest penetration are over all of them); contact_now gives the step's
+ * last substep. No Bullet or C++ type appears here. */
 #ifndef SUBSIM_BULLET_RUNNER_H
 #define SUBSIM_BULLET_RUNNER_H
 
@@ -14,6 +22,19 @@
 extern "C" {
 #endif
 
+/** Largest ssBulletRunnerOptions.substeps. */
+#define SS_BULLET_RUNNER_MAX_SUBSTEPS 100
+
+typedef struct ssBulletRunnerOptions {
+    int substeps; /**< internal substeps per step(dt), 1..SS_BULLET_RUNNER_MAX_SUBSTEPS (default 1) */
+} ssBulletRunnerOptions;
+
+/** substeps 1. */
+ssBulletRunnerOptions ss_bullet_runner_default_options(void);
+/** As ss_bullet_runner_create with options (opt NULL: the defaults). SS_ERR_INVALID for substeps
+ *  out of range. */
+void *ss_bullet_runner_create_with(const ssModel *model, const ssBulletRunnerOptions *opt, ssError *err);
+/** ss_bullet_runner_create_with(model, NULL, err): one substep per step. */
 void *ss_bullet_runner_create(const ssModel *model, ssError *err);
 void ss_bullet_runner_destroy(void *self);
 ssStatus ss_bullet_runner_step(void *self, double dt, ssError *err);

@@ -27,6 +27,7 @@ typedef struct BulletRunner {
     ssBulletWorld *world;
     ssBulletSub *sub;
     const ssModel *model;
+    int substeps;
     double x[SS_MAX_STATE];
     int has_ice, has_seabed;
     int hull_convex;          /* the hull is a convex hull (the ruler's pieces are known) */
@@ -163,8 +164,28 @@ void ss_bullet_runner_destroy(void *self)
     free(r);
 }
 
-void *ss_bullet_runner_create(const ssModel *model, ssError *err)
+ssBulletRunnerOptions ss_bullet_runner_default_options(void)
 {
+    ssBulletRunnerOptions o;
+    memset(&o, 0, sizeof o);
+    o.substeps = 1;
+    return o;
+}
+
+void *ss_bullet_runner_create(const ssModel *model, ssError *err) { return ss_bullet_runner_create_with(model, NULL, err); }
+
+void *ss_bullet_runner_create_with(const ssModel *model, const ssBulletRunnerOptions *opt, ssError *err)
+{
+    const ssBulletRunnerOptions o = opt ? *opt : ss_bullet_runner_default_options();
+    if (o.substeps < 1 || o.substeps > SS_BULLET_RUNNER_MAX_SUBSTEPS) {
+        if (err) {
+            err->status = SS_ERR_INVALID;
+            snprintf(err->field, sizeof err->field, "integrator");
+            snprintf(err->message, sizeof err->message, "Bullet runner: %d substeps out of range (expected 1..%d)",
+                     o.substeps, SS_BULLET_RUNNER_MAX_SUBSTEPS);
+        }
+        return NULL;
+    }
     BulletRunner *r = calloc(1, sizeof *r);
     if (!r) {
         if (err) {
@@ -180,6 +201,7 @@ void *ss_bullet_runner_create(const ssModel *model, ssError *err)
         return NULL;
     }
     r->model = model;
+    r->substeps = o.substeps;
     ssBulletDef def = ss_bullet_default_def();
     r->hull_convex = def.hull_shape == SS_BULLET_HULL_CONVEX;
     r->sub = ss_bullet_sub_create(ss_bullet_world_handle(r->world), model, &def, err);
@@ -201,18 +223,22 @@ ssStatus ss_bullet_runner_step(void *self, double dt, ssError *err)
         }
         return SS_ERR_INVALID;
     }
-    int n = ss_bullet_world_step(r->world, dt, 1, dt);
-    ssStatus st = ss_bullet_sub_error(r->sub, err);
-    if (st != SS_OK) return st;
-    if (n != 1) {
-        if (err) {
-            err->status = SS_ERR_NUMERIC;
-            snprintf(err->field, sizeof err->field, "engine");
-            snprintf(err->message, sizeof err->message, "stepSimulation(%g, 1, %g) took %d substeps, expected 1", dt, dt, n);
+    /* N substeps of h = dt/N, one stepSimulation(h, 1, h) each (the header says why) */
+    const double h = r->substeps == 1 ? dt : dt / r->substeps;
+    for (int k = 0; k < r->substeps; k++) {
+        int n = ss_bullet_world_step(r->world, h, 1, h);
+        ssStatus st = ss_bullet_sub_error(r->sub, err);
+        if (st != SS_OK) return st;
+        if (n != 1) {
+            if (err) {
+                err->status = SS_ERR_NUMERIC;
+                snprintf(err->field, sizeof err->field, "engine");
+                snprintf(err->message, sizeof err->message, "stepSimulation(%g, 1, %g) took %d substeps, expected 1", h, h, n);
+            }
+            return SS_ERR_NUMERIC;
         }
-        return SS_ERR_NUMERIC;
+        if (r->pts) contact_measure(r); /* every substep: the peak force and depth over all of them */
     }
-    if (r->pts) contact_measure(r);
     return ss_bullet_sub_state(r->sub, r->x, err);
 }
 

@@ -746,6 +746,59 @@ static void test_dispatch_and_runner(void)
     ss_model_destroy(m);
 }
 
+/* ---- the runner's substeps ------------------------------------------------------------------- */
+
+/* ss_bullet_runner_create_with(substeps N): N calls stepSimulation(dt/N, 1, dt/N) per step make
+ * the same internal steps as one stepSimulation(dt, N, dt/N) in the runner's world (gravity 0),
+ * and as N runner steps of dt/N with one substep: the states agree to round-off. */
+static void test_runner_substeps(void)
+{
+    ssScenario sc = ss_default_scenario();
+    ssModel *m = model_or_die(&sc);
+    ssError err = {0};
+    ssBulletRunnerOptions o = ss_bullet_runner_default_options();
+    SS_CHECK_EQ_INT("default substeps", 1, o.substeps);
+    o.substeps = 0;
+    SS_CHECK("substeps 0 refused", ss_bullet_runner_create_with(m, &o, &err) == NULL && err.status == SS_ERR_INVALID);
+    o.substeps = SS_BULLET_RUNNER_MAX_SUBSTEPS + 1;
+    SS_CHECK("substeps 101 refused", ss_bullet_runner_create_with(m, &o, &err) == NULL && err.status == SS_ERR_INVALID);
+    o.substeps = 4;
+    void *r4 = ss_bullet_runner_create_with(m, &o, &err);
+    void *r1 = ss_bullet_runner_create(m, &err);
+    ssBulletWorld *w = ss_bullet_world_create(NULL, &err);
+    ssBulletDef def = ss_bullet_default_def();
+    ssBulletSub *s = w ? sub_or_die(w, m, &def) : NULL;
+    SS_CHECK("runners and world", r4 && r1 && s);
+    if (r4 && r1 && s) {
+        const double dt = 0.004; /* 0.004 / (0.004 / 4) == 4 exactly: one call is safe here */
+        int ok = 1, calls_ok = 1;
+        for (int k = 0; k < 500; k++) {
+            ok &= ss_bullet_runner_step(r4, dt, &err) == SS_OK;
+            for (int j = 0; j < 4; j++) ok &= ss_bullet_runner_step(r1, dt / 4, &err) == SS_OK;
+            calls_ok &= ss_bullet_world_step(w, dt, 4, dt / 4) == 4;
+        }
+        double x[SS_MAX_STATE], d_call = 0.0, d_one = 0.0;
+        ss_bullet_sub_state(s, x, &err);
+        const double *x4 = ss_bullet_runner_state(r4), *x1 = ss_bullet_runner_state(r1);
+        for (int i = 0; i < ss_model_state_size(m); i++) {
+            d_call = fmax(d_call, fabs(x4[i] - x[i]));
+            d_one = fmax(d_one, fabs(x4[i] - x1[i]));
+        }
+        printf("runner substeps 4 at dt 0.004 s over 2 s: depth %.6f m; max |state difference| vs one "
+               "stepSimulation(dt, 4, dt/4) per frame %.3g, vs 4 runner steps of dt/4 %.3g\n", x4[2], d_call, d_one);
+        SS_CHECK("runner steps", ok);
+        SS_CHECK("stepSimulation(dt, 4, dt/4) took 4 substeps every frame", calls_ok);
+        SS_CHECK_NEAR("runner time", 2.0, ss_bullet_runner_time(r4), 1e-9);
+        SS_CHECK_NEAR("substeps 4 = one stepSimulation(dt, 4, dt/4)", 0.0, d_call, 1e-12);
+        SS_CHECK_NEAR("substeps 4 at dt = substeps 1 at dt/4", 0.0, d_one, 1e-12);
+    }
+    ss_bullet_sub_destroy(s);
+    ss_bullet_world_destroy(w);
+    ss_bullet_runner_destroy(r1);
+    ss_bullet_runner_destroy(r4);
+    ss_model_destroy(m);
+}
+
 int main(int argc, char **argv)
 {
     const char *only = argc > 1 ? argv[1] : "";
@@ -760,5 +813,6 @@ int main(int argc, char **argv)
     if (!*only || !strcmp(only, "addedmass")) test_added_mass();
     if (!*only || !strcmp(only, "seabed")) test_seabed_liftoff();
     if (!*only || !strcmp(only, "dispatch")) test_dispatch_and_runner();
+    if (!*only || !strcmp(only, "substeps")) test_runner_substeps();
     return ss_test_finish("bullet");
 }
