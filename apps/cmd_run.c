@@ -14,11 +14,12 @@
 #include "subsim_io/scenario_io.h"
 
 static const char *RUN_HELP =
-    "usage: subsim run SCENARIO.yaml [--engine ref|ode|bullet] [--integrator rk4|adaptive] [--dt S]\n"
+    "usage: subsim run SCENARIO.yaml [--engine ref|ode|bullet] [--integrator NAME] [--dt S]\n"
     "                  [--duration S] [--condition 1|2|3|all] [--out DIR] [--set KEY=VALUE ...]\n"
     "                  [--no-plots] [--quiet]\n"
     "\n"
-    "Runs the scenario and writes, into DIR (default results/<scenario>/<engine>-c<condition>/):\n"
+    "Runs the scenario and writes, into DIR (default results/<scenario>/<engine>-c<condition>/,\n"
+    "or <engine>-<integrator>-c<condition>/ for an engine integrator other than the default):\n"
     "  trajectory.csv  t_s,x_m,y_m,z_m,roll_deg,pitch_deg,yaw_deg,u_mps,v_mps,w_mps,p_degps,\n"
     "                  q_degps,r_degps,mass_kg,xg_m,yg_m,zg_m,ixx_kgm2,iyy_kgm2,izz_kgm2, then\n"
     "                  ixy..iyz, buoyancy_n, weight_n, submerged_fraction, xb..zb_m, thrust_n.\n"
@@ -27,18 +28,27 @@ static const char *RUN_HELP =
     "                  about the CG).\n"
     "  tanks.csv       per tank and output time: water mass, CG (body), inertia about its CG\n"
     "                  (body axes), rate, level and free-surface area.\n"
-    "  summary.json    scenario, engine, integrator, condition, dt_s, steps, sim_time_s,\n"
-    "                  wall_time_s, realtime_factor, max_abs_{pitch,roll,yaw}_deg, min_depth_m,\n"
-    "                  final_depth_m, surfaced, time_to_surface_s, finite.\n"
+    "  summary.json    scenario, engine, integrator, integrator_detail, condition, dt_s, steps,\n"
+    "                  sim_time_s, wall_time_s, realtime_factor, max_abs_{pitch,roll,yaw}_deg,\n"
+    "                  min_depth_m, final_depth_m, surfaced, time_to_surface_s, finite; after a\n"
+    "                  contact: contact_steps, max_penetration_m, peak_contact_force_n,\n"
+    "                  final_contact_force_n, final_net_buoyancy_n, first_contact_time_s,\n"
+    "                  liftoff_time_s.\n"
     "  fig13_tanks.png, fig14_motions.png (gnuplot), plots.gp\n"
     "With --condition all the three mass conditions of the seed paper run in turn into\n"
     "<engine>-c1..c3 and the overlaid plots go to <engine>-all/ (or DIR/).\n"
     "Files appear complete or not at all; an interrupted run (Ctrl-C) leaves DIR.partial-PID.\n"
     "\n"
-    "  --engine E        ref (the reference integrator), ode (ODE dWorldStep) or bullet (Bullet\n"
-    "                    stepSimulation, one substep), when built with libode-dev / libbullet-dev;\n"
-    "                    free motion (contact scenarios are the adapters' next step)\n"
-    "  --integrator I    rk4 (fixed step, the paper's) or adaptive (Dormand-Prince 5(4))\n"
+    "  --engine E        ref (the reference integrator; free motion only), ode (ODE) or bullet\n"
+    "                    (Bullet), when built with libode-dev / libbullet-dev; ode and bullet also\n"
+    "                    run the contact scenarios (obstacles.ice, obstacles.seabed)\n"
+    "  --integrator I    per engine (an integrator of another engine is an error):\n"
+    "                    ref: rk4 (fixed step, the paper's) or adaptive (Dormand-Prince 5(4));\n"
+    "                         default the scenario's run.integrator\n"
+    "                    ode: dworldstep (dWorldStep, default), quickstep (dWorldQuickStep, 20 SOR\n"
+    "                         sweeps) or quickstep<N> (N = 1..10000 sweeps, e.g. quickstep50)\n"
+    "                    bullet: stepsimulation (one substep, default) or substeps<N> (N = 1..100:\n"
+    "                         stepSimulation(dt, N, dt/N), N substeps of dt/N per step)\n"
     "  --dt S            time step, s (adaptive: the output step)\n"
     "  --duration S      simulated time, s\n"
     "  --condition C     1 weight only, 2 + positional inertia, 3 + own inertia (default), all\n"
@@ -109,11 +119,19 @@ int cmd_run(int argc, char **argv)
         if (!(v > 0)) return cli_usage_error("run", "--duration: expected a positive duration in s, got %s", dur_s);
         sc.run.duration = v;
     }
-    if (integ) {
-        if (!strcmp(integ, "rk4")) sc.run.integrator = SS_INTEGRATOR_RK4;
-        else if (!strcmp(integ, "adaptive")) sc.run.integrator = SS_INTEGRATOR_ADAPTIVE;
-        else return cli_usage_error("run", "--integrator: expected rk4 or adaptive, got '%s'", integ);
-    }
+    /* the integrator: ref's goes into the scenario, the engines' into the runner */
+    if (integ && !runner_integrator_valid(engine, integ))
+        return cli_usage_error("run", "--integrator: '%s' is not an integrator of engine %s (expected %s)", integ,
+                               engine, runner_integrator_names(engine));
+    if (integ && !strcmp(engine, "ref"))
+        sc.run.integrator = !strcmp(integ, "rk4") ? SS_INTEGRATOR_RK4 : SS_INTEGRATOR_ADAPTIVE;
+    const char *eng_integ = strcmp(engine, "ref") ? integ : NULL;
+    /* a non-default engine integrator gets its own default directory: <engine>-<integrator>-c<N> */
+    char tag[96];
+    if (eng_integ && strcmp(eng_integ, runner_default_integrator(engine)))
+        snprintf(tag, sizeof tag, "%s-%s", engine, eng_integ);
+    else
+        snprintf(tag, sizeof tag, "%s", engine);
     int conds[3] = {(int)sc.run.condition, 0, 0}, ncond = 1, all = 0;
     if (cond) {
         if (!strcmp(cond, "all")) {
@@ -141,12 +159,13 @@ int cmd_run(int argc, char **argv)
         if (out && !all)
             snprintf(dirs[k], sizeof dirs[k], "%s", out);
         else if (out)
-            snprintf(dirs[k], sizeof dirs[k], "%s/%s-c%d", out, engine, conds[k]);
+            snprintf(dirs[k], sizeof dirs[k], "%s/%s-c%d", out, tag, conds[k]);
         else
-            snprintf(dirs[k], sizeof dirs[k], "results/%s/%s-c%d", sc.name, engine, conds[k]);
-        RunOptions ro = {path, engine, dirs[k], progress, plots && !all};
+            snprintf(dirs[k], sizeof dirs[k], "results/%s/%s-c%d", sc.name, tag, conds[k]);
+        RunOptions ro = {path, engine, dirs[k], progress, plots && !all, eng_integ};
         RunSummary s;
-        if (!quiet) fprintf(stderr, "subsim run: %s, engine %s, condition %d -> %s\n", sc.name, engine, conds[k], dirs[k]);
+        if (!quiet) fprintf(stderr, "subsim run: %s, engine %s%s%s, condition %d -> %s\n", sc.name, engine,
+                            eng_integ ? " " : "", eng_integ ? eng_integ : "", conds[k], dirs[k]);
         int rc = runner_run(&sc, &ro, &s, msg, sizeof msg);
         if (rc != 0) {
             fprintf(stderr, "subsim run: %s\n", msg);
@@ -162,18 +181,18 @@ int cmd_run(int argc, char **argv)
     }
     if (all && plots) {
         char odir[1100];
-        if (out) snprintf(odir, sizeof odir, "%s/%s-all", out, engine);
-        else snprintf(odir, sizeof odir, "results/%s/%s-all", sc.name, engine);
+        if (out) snprintf(odir, sizeof odir, "%s/%s-all", out, tag);
+        else snprintf(odir, sizeof odir, "results/%s/%s-all", sc.name, tag);
         ssResultsDir rd;
         if (ss_results_begin(&rd, odir, msg, sizeof msg) != 0) {
             fprintf(stderr, "subsim run: %s\n", msg);
             return CLI_FAILURE;
         }
-        char rel[3][64], lab[3][32];
+        char rel[3][128], lab[3][32];
         ssPlotRun pr[3];
         for (int k = 0; k < 3; k++) {
             /* the partial dir is a sibling of the condition dirs */
-            snprintf(rel[k], sizeof rel[k], "../%s-c%d", engine, conds[k]);
+            snprintf(rel[k], sizeof rel[k], "../%s-c%d", tag, conds[k]);
             snprintf(lab[k], sizeof lab[k], "condition %d", conds[k]);
             pr[k].label = lab[k];
             pr[k].dir = rel[k];

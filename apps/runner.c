@@ -90,10 +90,126 @@ const char *runner_engine_names(void)
         ;
 }
 
-/* Optional contact statistics of an engine (name dispatch; RunnerEngine stays as it is).
- * Returns 1 when contacts occurred (out filled), 0 when none or the engine has no contact,
- * -1 on error. */
-static int runner_engine_contacts(const RunnerEngine *eng, void *self, ssContactStats *out, ssError *err)
+/* ---- integrators per engine ---- */
+
+#define QS_MAX 10000 /* SS_ODE_RUNNER_QUICKSTEP_MAX_ITERATIONS, also without ODE built in */
+#define QS_DEFAULT 20 /* SS_ODE_RUNNER_QUICKSTEP_ITERATIONS */
+#define SUB_MAX 100  /* SS_BULLET_RUNNER_MAX_SUBSTEPS */
+
+/* "<prefix><N>", N decimal without sign or leading zero, 1..max: N; else 0. */
+static int suffix_number(const char *s, const char *prefix, int max)
+{
+    size_t n = strlen(prefix);
+    if (strncmp(s, prefix, n)) return 0;
+    s += n;
+    if (*s < '1' || *s > '9') return 0;
+    long v = 0;
+    for (; *s; s++) {
+        if (*s < '0' || *s > '9') return 0;
+        v = v * 10 + (*s - '0');
+        if (v > max) return 0;
+    }
+    return (int)v;
+}
+
+/* ODE: QuickStep sweeps (> 0) for quickstep[N], 0 for dworldstep, -1 if invalid. */
+static int ode_quickstep_iterations(const char *integ)
+{
+    if (!strcmp(integ, "dworldstep")) return 0;
+    if (!strcmp(integ, "quickstep")) return QS_DEFAULT;
+    int n = suffix_number(integ, "quickstep", QS_MAX);
+    return n > 0 ? n : -1;
+}
+
+/* Bullet: substeps (> 0) for stepsimulation / substeps<N>, -1 if invalid. */
+static int bullet_substeps(const char *integ)
+{
+    if (!strcmp(integ, "stepsimulation")) return 1;
+    int n = suffix_number(integ, "substeps", SUB_MAX);
+    return n > 0 ? n : -1;
+}
+
+int runner_integrator_valid(const char *engine, const char *integ)
+{
+    if (!engine || !integ) return 0;
+    if (!strcmp(engine, "ref")) return !strcmp(integ, "rk4") || !strcmp(integ, "adaptive");
+    if (!strcmp(engine, "ode")) return ode_quickstep_iterations(integ) >= 0;
+    if (!strcmp(engine, "bullet")) return bullet_substeps(integ) > 0;
+    return 0;
+}
+
+const char *runner_integrator_names(const char *engine)
+{
+    if (!strcmp(engine, "ref")) return "rk4, adaptive";
+    if (!strcmp(engine, "ode")) return "dworldstep, quickstep, quickstep<N> (N = 1..10000 sweeps)";
+    if (!strcmp(engine, "bullet")) return "stepsimulation, substeps<N> (N = 1..100)";
+    return "";
+}
+
+const char *runner_default_integrator(const char *engine)
+{
+    if (!strcmp(engine, "ref")) return "rk4";
+    if (!strcmp(engine, "ode")) return "dworldstep";
+    if (!strcmp(engine, "bullet")) return "stepsimulation";
+    return NULL;
+}
+
+void runner_integrator_describe(const char *engine, const char *integ, char *out, size_t n)
+{
+    if (n == 0) return;
+    out[0] = '\0';
+    if (!runner_integrator_valid(engine, integ)) return;
+    if (!strcmp(engine, "ref")) {
+        snprintf(out, n, "%s", !strcmp(integ, "rk4") ? "classical RK4, fixed step"
+                                                      : "Dormand-Prince 5(4), adaptive step");
+    } else if (!strcmp(engine, "ode")) {
+        int it = ode_quickstep_iterations(integ);
+        if (it == 0) snprintf(out, n, "dWorldStep");
+        else snprintf(out, n, "dWorldQuickStep, %d SOR sweep%s", it, it == 1 ? "" : "s");
+    } else {
+        int k = bullet_substeps(integ);
+        if (k == 1) snprintf(out, n, "stepSimulation(dt, 1, dt)");
+        else snprintf(out, n, "stepSimulation(dt, %d, dt/%d)", k, k);
+    }
+}
+
+void *runner_engine_create(const RunnerEngine *eng, const ssModel *model, const char *integ, ssError *err)
+{
+    if (!integ) integ = runner_default_integrator(eng->name);
+    if (!runner_integrator_valid(eng->name, integ)) {
+        if (err) {
+            err->status = SS_ERR_INVALID;
+            snprintf(err->field, sizeof err->field, "integrator");
+            snprintf(err->message, sizeof err->message, "'%s' is not an integrator of engine %s (%s: %s)",
+                     integ ? integ : "(null)", eng->name, eng->name, runner_integrator_names(eng->name));
+        }
+        return NULL;
+    }
+#ifdef SUBSIM_HAVE_ODE
+    if (!strcmp(eng->name, "ode")) {
+        ssOdeRunnerOptions o = ss_ode_runner_default_options();
+        int it = ode_quickstep_iterations(integ);
+        if (it > 0) {
+            o.stepper = SS_ODE_RUNNER_QUICKSTEP;
+            o.quickstep_iterations = it;
+        }
+        return ss_ode_runner_create_with(model, &o, err);
+    }
+#endif
+#ifdef SUBSIM_HAVE_BULLET
+    if (!strcmp(eng->name, "bullet")) {
+        ssBulletRunnerOptions o = ss_bullet_runner_default_options();
+        o.substeps = bullet_substeps(integ);
+        return ss_bullet_runner_create_with(model, &o, err);
+    }
+#endif
+    return eng->create(model, err);
+}
+
+/* ---- contact ---- */
+
+/* Optional contact statistics of an engine (name dispatch; RunnerEngine stays as it is). */
+int runner_engine_contacts(const RunnerEngine *eng, void *self, ssContactStats *out, ssError *err)
 {
     memset(out, 0, sizeof *out);
 #ifdef SUBSIM_HAVE_ODE
@@ -114,6 +230,49 @@ static int runner_engine_contacts(const RunnerEngine *eng, void *self, ssContact
     (void)self;
     (void)err;
     return 0;
+}
+
+void runner_engine_contact_now(const RunnerEngine *eng, const void *self, double *force_n, double *penetration_m,
+                               int *points)
+{
+    double f = 0.0, p = 0.0;
+    int n = 0;
+#ifdef SUBSIM_HAVE_ODE
+    if (!strcmp(eng->name, "ode")) ss_ode_runner_contact_now(self, &f, &p, &n, NULL, NULL);
+#endif
+#ifdef SUBSIM_HAVE_BULLET
+    if (!strcmp(eng->name, "bullet")) ss_bullet_runner_contact_now(self, &f, &p, &n);
+#endif
+    (void)eng;
+    (void)self;
+    if (force_n) *force_n = f;
+    if (penetration_m) *penetration_m = p;
+    if (points) *points = n;
+}
+
+void runner_contact_events_init(RunnerContactEvents *ev, const ssScenario *sc)
+{
+    double tb = INFINITY;
+    for (int k = 0; k < sc->boat.n_tanks; k++) {
+        const ssTankPlacement *tp = &sc->boat.tanks[k];
+        if (sc->blow_mode == SS_BLOW_PRESSURE) tb = fmin(tb, tp->pressure.valve_open_time_s);
+        else tb = fmin(tb, tp->schedule.t_start_s);
+    }
+    ev->t_blow = tb;
+    ev->first_contact_s = NAN;
+    ev->liftoff_s = NAN;
+    ev->f_blow = NAN;
+}
+
+void runner_contact_events_step(RunnerContactEvents *ev, double t, double force_n, int points)
+{
+    if (points > 0 && isnan(ev->first_contact_s)) ev->first_contact_s = t;
+    if (!(t >= ev->t_blow - 1e-9)) return;
+    if (isnan(ev->f_blow)) {
+        ev->f_blow = points > 0 ? force_n : 0.0;
+        return;
+    }
+    if (isnan(ev->liftoff_s) && ev->f_blow > 0.0 && force_n <= 0.005 * ev->f_blow) ev->liftoff_s = t;
 }
 
 /* Engines that create contacts with the scenario's obstacles. */
@@ -150,7 +309,12 @@ static int write_summary(const ssResultsDir *rd, const ssScenario *sc, const Run
     json_object_set_new(o, "scenario", json_string(sc->name));
     json_object_set_new(o, "scenario_file", opt->scenario_path ? json_string(opt->scenario_path) : json_null());
     json_object_set_new(o, "engine", json_string(opt->engine));
-    json_object_set_new(o, "integrator", json_string(sc->run.integrator == SS_INTEGRATOR_RK4 ? "rk4" : "adaptive"));
+    const char *integ = !strcmp(opt->engine, "ref") ? (sc->run.integrator == SS_INTEGRATOR_RK4 ? "rk4" : "adaptive")
+                        : opt->integrator ? opt->integrator : runner_default_integrator(opt->engine);
+    char detail[96];
+    runner_integrator_describe(opt->engine, integ, detail, sizeof detail);
+    json_object_set_new(o, "integrator", json_string(integ));
+    json_object_set_new(o, "integrator_detail", json_string(detail));
     json_object_set_new(o, "condition", json_integer(sc->run.condition));
     json_object_set_new(o, "dt_s", json_real(sc->run.dt));
     json_object_set_new(o, "steps", json_integer(s->steps));
@@ -172,6 +336,9 @@ static int write_summary(const ssResultsDir *rd, const ssScenario *sc, const Run
         json_object_set_new(o, "peak_contact_force_n", json_real(cs->peak_contact_force));
         json_object_set_new(o, "final_contact_force_n", json_real(cs->final_contact_force));
         json_object_set_new(o, "final_net_buoyancy_n", json_real(cs->final_net_buoyancy));
+        json_object_set_new(o, "first_contact_time_s",
+                            isfinite(s->contact.first_contact_s) ? json_real(s->contact.first_contact_s) : json_null());
+        json_object_set_new(o, "liftoff_time_s", isfinite(s->contact.liftoff_s) ? json_real(s->contact.liftoff_s) : json_null());
     }
     FILE *f = ss_results_open(rd, "summary.json");
     if (!f) {
@@ -189,6 +356,7 @@ int runner_run(const ssScenario *sc, const RunOptions *opt, RunSummary *s, char 
     memset(s, 0, sizeof *s);
     s->time_to_surface = NAN;
     s->finite = 1;
+    runner_contact_events_init(&s->contact, sc);
     const RunnerEngine *eng = runner_engine(opt->engine);
     if (!eng) {
         snprintf(msg, mn, "--engine: '%s' is not available in this build (engines: %s)", opt->engine,
@@ -208,11 +376,11 @@ int runner_run(const ssScenario *sc, const RunOptions *opt, RunSummary *s, char 
         snprintf(msg, mn, "%s", err.message);
         return err.status == SS_ERR_NOMEM || err.status == SS_ERR_INVALID ? 2 : 1;
     }
-    void *e = eng->create(model, &err);
+    void *e = runner_engine_create(eng, model, opt->integrator, &err);
     if (!e) {
         snprintf(msg, mn, "%s", err.message);
         ss_model_destroy(model);
-        return 1;
+        return !strcmp(err.field, "integrator") ? 2 : 1;
     }
     ssResultsDir rd;
     if (ss_results_begin(&rd, opt->out_dir, msg, mn) != 0) {
@@ -283,6 +451,12 @@ int runner_run(const ssScenario *sc, const RunOptions *opt, RunSummary *s, char 
         } else if (s->steps++, !check_state(eng->state(e), n, eng->time(e), why, sizeof why)) {
             snprintf(s->failure, sizeof s->failure, "%.200s; the last good state (t = %.6f s) is the last row of trajectory.csv", why, t);
             failed = 1;
+        }
+        if (!failed && SS_SCENARIO_HAS_OBSTACLES(sc)) {
+            double fc;
+            int np;
+            runner_engine_contact_now(eng, e, &fc, NULL, &np);
+            runner_contact_events_step(&s->contact, eng->time(e), fc, np);
         }
         if (failed) {
             /* record the last good state (the load path is engine-independent) */

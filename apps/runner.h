@@ -25,6 +25,47 @@ const RunnerEngine *runner_engine(const char *name);
 /* "ref, ode": the engines compiled in, for messages. */
 const char *runner_engine_names(void);
 
+/* Integrators (steppers) per engine, by name - whether or not the engine is built in:
+ *   ref     rk4, adaptive: the reference's (the scenario's run.integrator; the caller sets it
+ *           before ss_model_create, runner_engine_create only checks the name)
+ *   ode     dworldstep (dWorldStep, default), quickstep (dWorldQuickStep, 20 SOR sweeps),
+ *           quickstep<N> (N = 1..10000 sweeps, e.g. quickstep50)
+ *   bullet  stepsimulation (= substeps1, default), substeps<N> (N = 1..100: per step of dt,
+ *           N internal substeps of dt/N, i.e. stepSimulation(dt, N, dt/N))
+ * runner_integrator_valid: 1 if `integrator` names one of `engine`'s, else 0. */
+int runner_integrator_valid(const char *engine, const char *integrator);
+/* "dworldstep, quickstep, quickstep<N> (N = 1..10000 sweeps)": the valid names, for messages. */
+const char *runner_integrator_names(const char *engine);
+/* The engine's default integrator: "rk4", "dworldstep", "stepsimulation" (NULL if unknown). */
+const char *runner_default_integrator(const char *engine);
+/* What the integrator does, e.g. "dWorldQuickStep, 20 SOR sweeps", "stepSimulation(dt, 4, dt/4)"
+ * (empty if invalid). */
+void runner_integrator_describe(const char *engine, const char *integrator, char *out, size_t n);
+/* eng->create with the integrator (NULL: the engine's default). SS_ERR_INVALID (err->field
+ * "integrator") when the name is not one of the engine's. */
+void *runner_engine_create(const RunnerEngine *eng, const ssModel *model, const char *integrator, ssError *err);
+
+/* The engine's contact statistics now (sim.h ssContactStats): 1 when contacts occurred (out
+ * filled), 0 when none or the engine has no contact, -1 on error. */
+int runner_engine_contacts(const RunnerEngine *eng, void *self, ssContactStats *out, ssError *err);
+/* The last step's contacts: total normal force of the obstacles on the hull (N), penetration
+ * (m) and contact points; zeros for an engine without contact. NULL outputs are skipped. */
+void runner_engine_contact_now(const RunnerEngine *eng, const void *self, double *force_n, double *penetration_m,
+                               int *points);
+
+/* Contact events over a run, fed after every step (runner_contact_events_step):
+ *   first_contact_s  the end of the first step with a contact point (NaN: never);
+ *   liftoff_s        the first step end after the blow starts (the earliest schedule t_start_s,
+ *                    or valve_open_time_s in pressure mode) at which the total contact force has
+ *                    fallen to <= 0.5 % of its value at the blow start, when the hull was in
+ *                    contact then (NaN otherwise; the seabed_liftoff.yaml definition). */
+typedef struct RunnerContactEvents {
+    double t_blow, first_contact_s, liftoff_s;
+    double f_blow;   /* contact force at the first step end >= t_blow; NaN before */
+} RunnerContactEvents;
+void runner_contact_events_init(RunnerContactEvents *ev, const ssScenario *sc);
+void runner_contact_events_step(RunnerContactEvents *ev, double t, double force_n, int points);
+
 typedef struct RunSummary {
     long steps;
     double sim_time, wall_time;
@@ -35,6 +76,7 @@ typedef struct RunSummary {
     int finite;
     int interrupted;
     char failure[512];           /* empty unless the state check stopped the run */
+    RunnerContactEvents contact; /* contact engines only (NaN times otherwise) */
 } RunSummary;
 
 typedef struct RunOptions {
@@ -43,6 +85,8 @@ typedef struct RunOptions {
     const char *out_dir;         /* results directory */
     int progress;                /* show a progress line on stderr */
     int plots;                   /* write PNG plots */
+    const char *integrator;      /* the engine's integrator (runner_integrator_valid); NULL: the
+                                    engine's default (ref: the scenario's run.integrator) */
 } RunOptions;
 
 /* Runs one scenario, writes trajectory.csv, tanks.csv, summary.json (+ plots) atomically into
