@@ -822,7 +822,7 @@ int cmd_compare(int argc, char **argv)
             if (!runs[i].failed && !strcmp(runs[i].engine, "ode") && !strcmp(runs[i].integrator, "dworldstep") &&
                 (bi < 0 || runs[i].dt < runs[bi].dt))
                 bi = i;
-        bwhy = "the finest-dt ode dworldstep run (dWorldStep: ODE's exact LCP)";
+        bwhy = "the finest-dt ode dworldstep run: dWorldStep solves ODE's contact LCP exactly";
         for (int p = 0; bi < 0 && p < np; p++) {
             for (int i = 0; i < nr; i++)
                 if (!runs[i].failed && runs[i].engine == pairs[p].engine && runs[i].integrator == pairs[p].integrator &&
@@ -1031,7 +1031,8 @@ int cmd_compare(int argc, char **argv)
             fprintf(f, "A contact scenario (%s): the reference cannot run it (no contact), so there is no ground "
                        "truth. Baseline: %s %s at dt = %g s (%s), condition %d; every run is compared with it every "
                        "%g s over 0-%g s (at the output times both have). Differences from the baseline mix the step "
-                       "error with the engines' different contact models.\n\n",
+                       "error with the engines' different contact models, and an impact is not smooth: the largest "
+                       "differences come from it.\n\n",
                     obstacle_names(&sc), runs[bi].engine, runs[bi].integrator, runs[bi].dt, bwhy, (int)sc.run.condition,
                     out_dt, T_end);
         }
@@ -1078,7 +1079,9 @@ int cmd_compare(int argc, char **argv)
             }
             fputs("\nContact force: the obstacles' total normal force on the hull after each step; penetration: the "
                   "deepest point of the hull's collision shape beyond an obstacle (the libccd ruler when built in); "
-                  "first contact: the end of the first step with a contact point; lift-off: the first step end after "
+                  "peak contact force: the largest after any (sub)step, at the impact an impulse over one step, so it "
+                  "grows as dt shrinks; first contact: the end of the first step with a contact point; lift-off: the "
+                  "first step end after "
                   "the blow starts at which the contact force has fallen to <= 0.5 % of its value at the blow start "
                   "(\"-\": no contact at the blow start).\n", f);
         }

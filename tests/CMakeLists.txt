@@ -48,6 +48,9 @@ subsim_test(scenario_io SOURCES test_scenario_io.c LIBS subsim::io LABELS io
 
 subsim_test(compare SOURCES test_compare.c LIBS PkgConfig::JANSSON LABELS cli
             ARGS $<TARGET_FILE:subsim> ${PROJECT_SOURCE_DIR})
+# contact scenarios (ice, seabed): the engines against each other, contact statistics
+add_test(NAME compare_contact COMMAND test_compare $<TARGET_FILE:subsim> ${PROJECT_SOURCE_DIR} contact)
+set_tests_properties(compare_contact PROPERTIES LABELS cli TIMEOUT 600)
 
 # The CLI contract: JSON fields, exit codes, messages, validation numbers.
 subsim_test(cli SOURCES test_cli.c LIBS PkgConfig::JANSSON LABELS cli

@@ -1,7 +1,11 @@
 /* subsim compare (issue 6 §1): compare.json keys, the reference against itself differs by 0, a
- * coarse dt errs more than a fine one, observed orders (RK4 > 1.8; ODE and Bullet ~1), report.md,
- * bad input gives exit 2 and writes nothing.
- * argv[1] is the path of the subsim binary, argv[2] the project source dir. */
+ * coarse dt errs more than a fine one, observed orders (RK4 ~4 where the loads are smooth, > 1.8
+ * through the volume-cell blow; ODE dWorldStep and QuickStep, Bullet stepSimulation and substeps
+ * ~1), QuickStep = dWorldStep in free motion, substeps N at dt = one substep at dt/N, report.md,
+ * bad input gives exit 2 and writes nothing; with the argument "contact": contact scenarios
+ * (ice, seabed), ode against bullet, with the contact statistics present and sane.
+ * argv[1] is the path of the subsim binary, argv[2] the project source dir, argv[3] optional
+ * ("contact"). */
 #define _POSIX_C_SOURCE 200809L
 #include <jansson.h>
 #include <stdio.h>
@@ -36,13 +40,13 @@ static int exists(const char *path)
     return stat(path, &st) == 0;
 }
 
-/* Runs compare into tmp/NAME with the given options and returns compare.json (or NULL). */
-static json_t *compare(const char *name, const char *opts, int *rc_out)
+/* Runs compare of scenarios/SCENARIO into tmp/NAME with the given options and returns
+ * compare.json (or NULL). */
+static json_t *compare_on(const char *scenario, const char *name, const char *opts, int *rc_out)
 {
     static char buf[1 << 16];
-    char args[2048], path[512];
-    snprintf(args, sizeof args, "compare '%s/scenarios/bb2_emergency_rise.yaml' --duration 6 --quiet --out '%s/%s' %s",
-             src, tmp, name, opts);
+    char args[4096], path[512];
+    snprintf(args, sizeof args, "compare '%s/scenarios/%s' --quiet --out '%s/%s' %s", src, scenario, tmp, name, opts);
     int rc = run(args, buf, sizeof buf);
     if (rc_out) *rc_out = rc;
     if (rc != 0) {
@@ -60,6 +64,14 @@ static json_t *compare(const char *name, const char *opts, int *rc_out)
         ss_test_failures++;
     }
     return j;
+}
+
+/* The emergency rise, 6 s. */
+static json_t *compare(const char *name, const char *opts, int *rc_out)
+{
+    char o[1024];
+    snprintf(o, sizeof o, "--duration 6 %.1000s", opts);
+    return compare_on("bb2_emergency_rise.yaml", name, o, rc_out);
 }
 
 static double num(json_t *o, const char *k1, const char *k2)
@@ -138,22 +150,119 @@ static void expect_bad(const char *name, const char *opts, const char *needle)
     SS_CHECK("no output directory after bad input", !exists(dir));
 }
 
-int main(int argc, char **argv)
+/* One contact run's statistics: present and sane. */
+static void check_contact_run(json_t *r, const char *what, int ice)
 {
-    if (argc < 3) {
-        fprintf(stderr, "usage: test_compare PATH-TO-subsim PROJECT-SOURCE-DIR\n");
-        return 2;
+    const char *eng = json_string_value(json_object_get(r, "engine")), *integ = json_string_value(json_object_get(r, "integrator"));
+    json_t *c = json_object_get(r, "contact");
+    char label[160];
+    snprintf(label, sizeof label, "%s %s %s: contact statistics present", what, eng, integ);
+    SS_CHECK(label, json_is_object(c));
+    if (!c) return;
+    const double pen = num(c, "max_penetration_m", NULL), fin = num(c, "final_contact_force_n", NULL),
+                 nb = num(c, "final_net_buoyancy_n", NULL), peak = num(c, "peak_contact_force_n", NULL),
+                 t1 = num(c, "first_contact_time_s", NULL), lo = num(c, "liftoff_time_s", NULL);
+    printf("%s %s %s dt %g: max penetration %.3f mm, peak %.0f N, final %.2f N, net buoyancy %.2f N, first contact "
+           "%.3f s, lift-off %.3f s, max|dz| vs baseline %.3g m\n",
+           what, eng, integ, num(r, "dt_s", NULL), 1e3 * pen, peak, fin, nb, t1, lo, num(r, "max_abs_diff", "z_m"));
+    snprintf(label, sizeof label, "%s %s %s: penetration in [0, 5 mm]", what, eng, integ);
+    SS_CHECK(label, pen >= 0.0 && pen <= 0.005);
+    snprintf(label, sizeof label, "%s %s %s: contact steps > 0", what, eng, integ);
+    SS_CHECK(label, num(c, "contact_steps", NULL) > 0);
+    if (ice) {
+        snprintf(label, sizeof label, "%s %s %s: at rest, contact force = net buoyancy (2 %%)", what, eng, integ);
+        SS_CHECK_REL(label, nb, fin, 0.02, 0.0);
+        snprintf(label, sizeof label, "%s %s %s: net buoyancy ~ +480 N (both tanks blown)", what, eng, integ);
+        SS_CHECK_NEAR(label, 480.0, nb, 10.0);
+        snprintf(label, sizeof label, "%s %s %s: first contact during the rise (12..16 s)", what, eng, integ);
+        SS_CHECK(label, t1 > 12.0 && t1 < 16.0);
+        snprintf(label, sizeof label, "%s %s %s: no lift-off (no contact at the blow start)", what, eng, integ);
+        SS_CHECK(label, json_is_null(json_object_get(c, "liftoff_time_s")));
+    } else {
+        snprintf(label, sizeof label, "%s %s %s: lift-off at the predicted 7.08 s (0.1 s)", what, eng, integ);
+        SS_CHECK_NEAR(label, 7.08, lo, 0.1);
+        snprintf(label, sizeof label, "%s %s %s: first contact while settling (< 1 s)", what, eng, integ);
+        SS_CHECK(label, t1 >= 0.0 && t1 < 1.0);
+        snprintf(label, sizeof label, "%s %s %s: off the seabed at the end (force 0)", what, eng, integ);
+        SS_CHECK_NEAR(label, 0.0, fin, 1e-6);
     }
-    bin = argv[1];
-    src = argv[2];
-    snprintf(tmp, sizeof tmp, "/tmp/test_compare.XXXXXX");
-    if (!mkdtemp(tmp)) {
-        perror("mkdtemp");
-        return 1;
+}
+
+/* Contact scenarios: the engines against each other (needs ODE and Bullet). */
+static void test_contact(void)
+{
+    int rc = 0;
+    /* ref skipped (it is in the default engines and rk4 is asked for): a note, not an error */
+    json_t *j = compare_on("ice_surfacing.yaml", "ice",
+                           "--integrators rk4,dworldstep,quickstep,stepsimulation,substeps2 --dt 0.002 --duration 22", &rc);
+    if (!j) {
+        printf("ice compare: exit %d (ode/bullet not built?): contact checks skipped\n", rc);
+        SS_CHECK_EQ_INT("ice compare: exit 2 only when no contact engine is built", 2, rc);
+        return;
+    }
+    SS_CHECK("ice: mode contact", !strcmp(json_string_value(json_object_get(j, "mode")), "contact"));
+    SS_CHECK("ice: no ground truth", json_is_null(json_object_get(j, "ground_truth")));
+    json_t *b = json_object_get(j, "baseline");
+    SS_CHECK("ice: baseline ode dworldstep", json_is_object(b) && !strcmp(json_string_value(json_object_get(b, "engine")), "ode") &&
+                                                 !strcmp(json_string_value(json_object_get(b, "integrator")), "dworldstep"));
+    SS_CHECK("ice: baseline choice explained", json_is_string(json_object_get(b, "choice")));
+    json_t *runs = json_object_get(j, "runs");
+    SS_CHECK_EQ_INT("ice: 4 runs (ref skipped)", 4, (int)json_array_size(runs));
+    for (size_t i = 0; i < json_array_size(runs); i++) {
+        json_t *r = json_array_get(runs, i);
+        SS_CHECK("ice: no ref run", strcmp(json_string_value(json_object_get(r, "engine")), "ref") != 0);
+        check_contact_run(r, "ice", 1);
+    }
+    json_t *base = find_run(j, "ode", "dworldstep", 0.002);
+    if (base) SS_CHECK_NEAR("ice: the baseline against itself", 0.0, num(base, "max_abs_diff", "z_m"), 0.0);
+    json_t *br = find_run(j, "bullet", "stepsimulation", 0.002);
+    if (br) {
+        double dz = num(br, "max_abs_diff", "z_m");
+        printf("ice: bullet against the ode baseline: max|dz| %.3g m\n", dz);
+        SS_CHECK("ice: bullet near ode (max |dz| < 5 cm)", dz > 0.0 && dz < 0.05);
+    }
+    json_t *ie = json_object_get(j, "iteration_error");
+    SS_CHECK_EQ_INT("ice: QuickStep's iteration error reported", 1, (int)json_array_size(ie));
+    if (json_array_size(ie) == 1) {
+        json_t *o = json_array_get(ie, 0);
+        printf("ice: quickstep against dworldstep: max|dz| %.3g m, max|dforce| %.3g N\n", num(o, "max_abs_diff_z_m", NULL),
+               num(o, "max_abs_diff_contact_force_n", NULL));
+        SS_CHECK("ice: QuickStep near dWorldStep (max |dz| < 1 mm)", num(o, "max_abs_diff_z_m", NULL) < 1e-3);
+    }
+    char p[512];
+    snprintf(p, sizeof p, "%s/ice/report.md", tmp);
+    SS_CHECK("ice: report.md", exists(p));
+    if (system("command -v gnuplot >/dev/null 2>&1") == 0) {
+        snprintf(p, sizeof p, "%s/ice/contact_force.png", tmp);
+        SS_CHECK("ice: contact_force.png", exists(p));
+        snprintf(p, sizeof p, "%s/ice/depth.png", tmp);
+        SS_CHECK("ice: depth.png", exists(p));
+    }
+    json_decref(j);
+
+    j = compare_on("seabed_liftoff.yaml", "seabed", "--engines ode,bullet --integrators dworldstep,stepsimulation --dt 0.002 --duration 9 --no-plots", NULL);
+    if (j) {
+        json_t *r = json_object_get(j, "runs");
+        SS_CHECK_EQ_INT("seabed: 2 runs", 2, (int)json_array_size(r));
+        for (size_t i = 0; i < json_array_size(r); i++) check_contact_run(json_array_get(r, i), "seabed", 0);
+        json_decref(j);
     }
 
+    /* ref alone on a contact scenario: the clear error, nothing written */
+    char buf[8192], args[2048], dir[512];
+    snprintf(dir, sizeof dir, "%s/ice_ref", tmp);
+    snprintf(args, sizeof args, "compare '%s/scenarios/ice_surfacing.yaml' --engines ref --out '%s'", src, dir);
+    rc = run(args, buf, sizeof buf);
+    SS_CHECK_EQ_INT("--engines ref on a contact scenario: exit 2", 2, rc);
+    SS_CHECK("--engines ref on a contact scenario: the message says why", strstr(buf, "contact scenario") && strstr(buf, "obstacles.ice"));
+    SS_CHECK("--engines ref on a contact scenario: nothing written", !exists(dir));
+}
+
+static void test_free(void)
+{
+    json_t *j;
     /* the reference against itself */
-    json_t *j = compare("self", "--engines ref --integrators adaptive --no-plots", NULL);
+    j = compare("self", "--engines ref --integrators adaptive --no-plots", NULL);
     if (j) {
         check_keys(j);
         json_t *r = find_run(j, "ref", "adaptive", 0.05);
@@ -168,7 +277,8 @@ int main(int argc, char **argv)
         json_decref(j);
     }
 
-    /* RK4: coarse dt errs more, order over 0.1, 0.05, 0.025 (capped below 4 by the blow) */
+    /* RK4 through the blow: coarse dt errs more; the order over 0.1, 0.05, 0.025 is capped below
+     * 4 by the volume-cell water (the loads are only piecewise smooth while the tanks drain) */
     j = compare("rk4", "--engines ref --integrators rk4,adaptive --dt 0.1,0.05,0.025", NULL);
     if (j) {
         check_keys(j);
@@ -181,8 +291,9 @@ int main(int argc, char **argv)
                      num(c, "max_abs_diff", "pitch_deg") > num(f, "max_abs_diff", "pitch_deg"));
         }
         double o = order_of(j, "ref", "rk4");
-        printf("rk4 observed order %.3f\n", o);
-        SS_CHECK("RK4 order > 1.8", o > 1.8 && o < 4.5);
+        printf("rk4 observed order through the blow %.3f\n", o);
+        SS_CHECK("RK4 order through the blow > 1.8", o > 1.8 && o < 4.5);
+        SS_CHECK("mode free", !strcmp(json_string_value(json_object_get(j, "mode")), "free"));
         char p[512];
         snprintf(p, sizeof p, "%s/rk4/report.md", tmp);
         SS_CHECK("report.md exists", exists(p));
@@ -197,25 +308,71 @@ int main(int argc, char **argv)
         json_decref(j);
     }
 
-    /* the engines, when built: first order */
+    /* RK4 where the loads are smooth: the tanks stay full (the blow starts after the run), the
+     * boat starts pitched 10 deg up at 1 m/s and oscillates back (BG restoring, hydrodynamic
+     * damping, propeller): no tank cell boundary is crossed, the observed order is RK4's 4 */
+    j = compare("rk4_smooth",
+                "--engines ref --integrators rk4 --dt 0.1,0.05,0.025 --no-plots --set initial.attitude_deg=[0,10,0] "
+                "--set boat.tanks[0].schedule.t_start_s=100 --set boat.tanks[0].schedule.t_end_s=104 "
+                "--set boat.tanks[1].schedule.t_start_s=100 --set boat.tanks[1].schedule.t_end_s=104",
+                NULL);
+    if (j) {
+        double o = order_of(j, "ref", "rk4");
+        json_t *c = find_run(j, "ref", "rk4", 0.1), *f = find_run(j, "ref", "rk4", 0.025);
+        printf("rk4 observed order, tanks full (smooth loads) %.3f: max|dz| dt 0.1: %.3g m, dt 0.025: %.3g m\n", o,
+               c ? num(c, "max_abs_diff", "z_m") : (double)NAN, f ? num(f, "max_abs_diff", "z_m") : (double)NAN);
+        SS_CHECK("RK4 order ~4 with smooth loads (3.5..4.5)", o > 3.5 && o < 4.5);
+        json_decref(j);
+    }
+
+    /* the engines, when built: first order for every stepper variant; QuickStep = dWorldStep in
+     * free motion (no joints: nothing to iterate); Bullet N substeps at dt = one at dt/N */
     int rc = 0;
-    j = compare("engines", "--engines ode,bullet --dt 0.004,0.002,0.001 --no-plots", &rc);
+    j = compare("engines",
+                "--engines ode,bullet --integrators dworldstep,quickstep,quickstep50,stepsimulation,substeps2,substeps4,substeps10 "
+                "--dt 0.004,0.002,0.001 --no-plots",
+                &rc);
     if (!j) {
         SS_CHECK_EQ_INT("ode/bullet compare: exit 2 only when neither is built", 2, rc);
         printf("ode and bullet not built: engine orders skipped\n");
     } else {
         check_keys(j);
-        const char *e[2][2] = {{"ode", "dworldstep"}, {"bullet", "stepsimulation"}};
-        for (int k = 0; k < 2; k++) {
+        const char *e[7][2] = {{"ode", "dworldstep"},         {"ode", "quickstep"},     {"ode", "quickstep50"},
+                               {"bullet", "stepsimulation"}, {"bullet", "substeps2"},  {"bullet", "substeps4"},
+                               {"bullet", "substeps10"}};
+        for (int k = 0; k < 7; k++) {
             double o = order_of(j, e[k][0], e[k][1]);
             if (isnan(o)) {
-                printf("%s not built: order skipped\n", e[k][0]);
+                printf("%s not built: %s order skipped\n", e[k][0], e[k][1]);
                 continue;
             }
             printf("%s %s observed order %.3f\n", e[k][0], e[k][1], o);
-            SS_CHECK(e[k][0], o > 0.7 && o < 1.3);
+            char label[128];
+            snprintf(label, sizeof label, "%s %s order ~1 (0.9..1.1)", e[k][0], e[k][1]);
+            SS_CHECK(label, o > 0.9 && o < 1.1);
             json_t *c = find_run(j, e[k][0], e[k][1], 0.004), *f = find_run(j, e[k][0], e[k][1], 0.001);
             if (c && f) SS_CHECK("coarse dt errs more (engine)", num(c, "max_abs_diff", "z_m") > num(f, "max_abs_diff", "z_m"));
+        }
+        json_t *ie = json_object_get(j, "iteration_error");
+        if (!isnan(order_of(j, "ode", "dworldstep"))) {
+            SS_CHECK("iteration_error: quickstep and quickstep50 at 3 dts", json_array_size(ie) == 6);
+            for (size_t i = 0; i < json_array_size(ie); i++) {
+                json_t *o = json_array_get(ie, i);
+                SS_CHECK_NEAR("free motion: QuickStep = dWorldStep (max |dz|, m)", 0.0, num(o, "max_abs_diff_z_m", NULL), 1e-12);
+            }
+        }
+        if (!isnan(order_of(j, "bullet", "stepsimulation"))) {
+            /* same output times (dt 0.002 and 0.001 both divide 0.05 s) */
+            json_t *a = find_run(j, "bullet", "substeps2", 0.002), *b = find_run(j, "bullet", "stepsimulation", 0.001);
+            if (a && b) {
+                printf("bullet substeps2 dt 0.002: max|dz| %.6g m; stepsimulation dt 0.001: %.6g m\n", num(a, "max_abs_diff", "z_m"),
+                       num(b, "max_abs_diff", "z_m"));
+                SS_CHECK_NEAR("substeps2 at dt 0.002 = stepsimulation at dt 0.001", num(b, "max_abs_diff", "z_m"),
+                              num(a, "max_abs_diff", "z_m"), 1e-12);
+            }
+            SS_CHECK("substeps4 detail",
+                     (a = find_run(j, "bullet", "substeps4", 0.004)) &&
+                         !strcmp(json_string_value(json_object_get(a, "integrator_detail")), "stepSimulation(dt, 4, dt/4)"));
         }
         json_decref(j);
     }
@@ -227,7 +384,29 @@ int main(int argc, char **argv)
     expect_bad("bad_dtlist", "--dt 0.05,abc", "--dt");
     expect_bad("bad_engine", "--engines ref,warp", "--engines");
     expect_bad("bad_integ", "--integrators euler", "--integrators");
+    expect_bad("bad_integ_qs0", "--integrators quickstep0", "--integrators");
+    expect_bad("bad_integ_sub101", "--integrators substeps101", "--integrators");
+    expect_bad("bad_integ_sub04", "--integrators substeps04", "--integrators");
     expect_bad("bad_cond", "--condition 7", "--condition");
+
+}
+
+int main(int argc, char **argv)
+{
+    if (argc < 3) {
+        fprintf(stderr, "usage: test_compare PATH-TO-subsim PROJECT-SOURCE-DIR [contact]\n");
+        return 2;
+    }
+    bin = argv[1];
+    src = argv[2];
+    snprintf(tmp, sizeof tmp, "/tmp/test_compare.XXXXXX");
+    if (!mkdtemp(tmp)) {
+        perror("mkdtemp");
+        return 1;
+    }
+
+    if (argc > 3 && !strcmp(argv[3], "contact")) test_contact();
+    else test_free();
 
     char cmd[600];
     snprintf(cmd, sizeof cmd, "rm -rf '%s'", tmp);
