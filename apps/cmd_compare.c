@@ -51,8 +51,9 @@ static const char *COMPARE_HELP =
     "                  contact {max_penetration_m, peak_contact_force_n, final_contact_force_n,\n"
     "                  final_net_buoyancy_n, first_contact_time_s, liftoff_time_s, ...}}],\n"
     "                  convergence [{engine, integrator, order, ...}]: the least-squares slope of\n"
-    "                  log max|dz| against log dt over the dt list, iteration_error [QuickStep\n"
-    "                  against dWorldStep at the same dt]\n"
+    "                  log max|dz| against log dt over the dt list (contact: between successive\n"
+    "                  dts, self-convergence), iteration_error [QuickStep against dWorldStep at\n"
+    "                  the same dt]\n"
     "  ground_truth.csv (free motion), runs/<engine>-<integrator>-dt<dt>.csv   t_s,z_m,pitch_deg,\n"
     "                  roll_deg,yaw_deg,u_mps (+ contact_force_n) at the compared output times\n"
     "  depth.png, pitch.png, roll.png, yaw.png, surge.png (+ contact_force.png) with every run,\n"
@@ -496,13 +497,13 @@ typedef struct GroundTruth {
     long accepted, rejected;
 } GroundTruth;
 
-static int ground_truth(const ssScenario *sc, double out_dt, GroundTruth *g)
+static int ground_truth(const ssScenario *sc, double out_dt, double rtol, GroundTruth *g)
 {
     memset(g, 0, sizeof *g);
     g->tts = NAN;
     ssScenario gsc = *sc;
     gsc.run.integrator = SS_INTEGRATOR_ADAPTIVE;
-    gsc.run.rtol = GT_RTOL;
+    gsc.run.rtol = rtol;
     gsc.run.dt = out_dt;
     ssError err = {0};
     ssModel *gm = ss_model_create(&gsc, &err);
@@ -759,12 +760,25 @@ int cmd_compare(int argc, char **argv)
     /* ground truth (free motion) or the common end time (contact) */
     char msg[1024];
     GroundTruth G;
+    double gt_err_z = 0.0, gt_err_pitch = 0.0;
     memset(&G, 0, sizeof G);
     G.tts = NAN;
     if (!contact) {
         if (!quiet) fprintf(stderr, "subsim compare: %s: ground truth (ref adaptive, rtol %g, output every %g s)\n", sc.name, GT_RTOL, out_dt);
-        int grc = ground_truth(&sc, out_dt, &G);
+        int grc = ground_truth(&sc, out_dt, GT_RTOL, &G);
         if (grc != CLI_OK) return grc;
+        /* its own accuracy: the largest difference from a second run at a tenth of the tolerance */
+        GroundTruth G2;
+        grc = ground_truth(&sc, out_dt, 0.1 * GT_RTOL, &G2);
+        if (grc != CLI_OK) {
+            free(G.s);
+            return grc;
+        }
+        for (long k = 0; k <= G.kmax && k <= G2.kmax; k++) {
+            gt_err_z = fmax(gt_err_z, fabs(G.s[k].q[0] - G2.s[k].q[0]));
+            gt_err_pitch = fmax(gt_err_pitch, fabs(wrap180(G.s[k].q[1] - G2.s[k].q[1])));
+        }
+        free(G2.s);
     } else {
         G.kmax = (long)floor(sc.run.duration / out_dt + 1e-9);
         if (!quiet) fprintf(stderr, "subsim compare: %s: contact scenario, engines compared with each other every %g s over %g s\n",
@@ -887,6 +901,11 @@ int cmd_compare(int argc, char **argv)
         json_object_set_new(g, "wall_time_s", json_real(G.wall));
         json_object_set_new(g, "realtime_factor", jnum(G.wall > 0 ? T_end / G.wall : (double)NAN));
         json_object_set_new(g, "trajectory", json_string("ground_truth.csv"));
+        json_t *ge = json_object();
+        json_object_set_new(ge, "z_m", json_real(gt_err_z));
+        json_object_set_new(ge, "pitch_deg", json_real(gt_err_pitch));
+        json_object_set_new(ge, "method", json_string("largest difference from a second ground truth at rtol 1e-11"));
+        json_object_set_new(g, "error_estimate", ge);
         json_object_set_new(root, "ground_truth", g);
     } else {
         json_object_set_new(root, "ground_truth", json_null());
@@ -954,6 +973,9 @@ int cmd_compare(int argc, char **argv)
         json_array_append_new(ja, o);
     }
     json_object_set_new(root, "runs", ja);
+    /* free motion: errors within 3x the ground truth's own error estimate measure it too */
+    const double gt_floor = 3.0 * gt_err_z;
+    int any_floor = 0;
     json_t *jc = json_array();
     double orders[MAX_PAIRS];
     for (int p = 0; p < np; p++) {
@@ -974,6 +996,16 @@ int cmd_compare(int argc, char **argv)
         json_object_set_new(o, contact ? "order_vs_baseline" : "order_vs_ground_truth", jnum(vs));
         json_object_set_new(o, "self_order", jnum(self));
         json_object_set_new(o, "self_points", json_integer(nself));
+        if (!contact) {
+            double emin = INFINITY;
+            for (int i = 0; i < nr; i++)
+                if (!strcmp(runs[i].engine, pairs[p].engine) && !strcmp(runs[i].integrator, pairs[p].integrator) &&
+                    !runs[i].failed && strcmp(runs[i].integrator, "adaptive"))
+                    emin = fmin(emin, runs[i].max_d[0]);
+            const int lim = isfinite(emin) && emin < gt_floor;
+            any_floor = any_floor || lim;
+            json_object_set_new(o, "at_ground_truth_accuracy", json_boolean(lim));
+        }
         json_array_append_new(jc, o);
     }
     json_object_set_new(root, "convergence", jc);
@@ -1024,8 +1056,10 @@ int cmd_compare(int argc, char **argv)
             fprintf(f, "# %s: engines and integrators against the ground truth\n\n", sc.name);
             fprintf(f, "Ground truth: the reference's adaptive integrator (Dormand-Prince 5(4), rtol %g), "
                        "condition %d, compared every %g s over 0-%g s", GT_RTOL, (int)sc.run.condition, out_dt, T_end);
-            if (!isnan(gt_tts)) fprintf(f, "; it surfaces at t = %.3f s.\n\n", gt_tts);
-            else fprintf(f, "; it does not surface.\n\n");
+            if (!isnan(gt_tts)) fprintf(f, "; it surfaces at t = %.3f s", gt_tts);
+            else fprintf(f, "; it does not surface");
+            fprintf(f, ". Its own error estimate (the largest difference from a second run at rtol %g): %.2g m in "
+                       "depth, %.2g deg in pitch.\n\n", 0.1 * GT_RTOL, gt_err_z, gt_err_pitch);
         } else {
             fprintf(f, "# %s: the engines against each other (contact scenario)\n\n", sc.name);
             fprintf(f, "A contact scenario (%s): the reference cannot run it (no contact), so there is no ground "
@@ -1058,6 +1092,12 @@ int cmd_compare(int argc, char **argv)
                   "differences from the baseline include the engines' different contact models).\n", f);
         else
             fputs("\nOrder: least-squares slope of log max |Δz| against log dt over the listed time steps.\n", f);
+        if (any_floor)
+            fprintf(f, "\nSome max |Δz| are below %.2g m, 3 x the ground truth's own error estimate (%.2g m: its "
+                       "largest difference from a second ground truth at rtol %g): there they measure the ground truth "
+                       "as much as the run, and the order is not meaningful (RK4 needs coarser steps, e.g. --dt "
+                       "0.1,0.05,0.025).\n",
+                    gt_floor, gt_err_z, 0.1 * GT_RTOL);
         if (contact) {
             fputs("\n## Contact statistics\n\n"
                   "| engine | integrator | dt (s) | max penetration (mm) | peak contact force (N) | final contact force (N) "

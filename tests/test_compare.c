@@ -294,6 +294,9 @@ static void test_free(void)
         printf("rk4 observed order through the blow %.3f\n", o);
         SS_CHECK("RK4 order through the blow > 1.8", o > 1.8 && o < 4.5);
         SS_CHECK("mode free", !strcmp(json_string_value(json_object_get(j, "mode")), "free"));
+        double ge = num(json_object_get(j, "ground_truth"), "error_estimate", "z_m");
+        printf("ground truth error estimate (rtol 1e-10 against 1e-11): %.3g m\n", ge);
+        SS_CHECK("ground truth error estimate present and small", ge >= 0.0 && ge < 1e-7);
         char p[512];
         snprintf(p, sizeof p, "%s/rk4/report.md", tmp);
         SS_CHECK("report.md exists", exists(p));
@@ -322,6 +325,8 @@ static void test_free(void)
         printf("rk4 observed order, tanks full (smooth loads) %.3f: max|dz| dt 0.1: %.3g m, dt 0.025: %.3g m\n", o,
                c ? num(c, "max_abs_diff", "z_m") : (double)NAN, f ? num(f, "max_abs_diff", "z_m") : (double)NAN);
         SS_CHECK("RK4 order ~4 with smooth loads (3.5..4.5)", o > 3.5 && o < 4.5);
+        json_t *cv = json_array_get(json_object_get(j, "convergence"), 0);
+        SS_CHECK("smooth RK4: errors well above the ground truth's own", json_is_false(json_object_get(cv, "at_ground_truth_accuracy")));
         json_decref(j);
     }
 
