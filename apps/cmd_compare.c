@@ -1083,8 +1083,8 @@ int cmd_compare(int argc, char **argv)
             fmt_num(c, sizeof c, r->tts, "%.3f");
             fmt_num(d, sizeof d, r->wall > 0 ? r->sim_time / r->wall : (double)NAN, "%.0f");
             fmt_num(e, sizeof e, ord, "%.2f");
-            fprintf(f, "| %s | %s | %g | %s | %s | %s | %s | %s |%s%s\n", r->engine, r->integrator, r->dt, a, b, c, d, e,
-                    r->failed ? " (failed)" : "", contact && i == bi ? " (baseline)" : "");
+            fprintf(f, "| %s | %s%s%s | %g | %s | %s | %s | %s | %s |\n", r->engine, r->integrator,
+                    r->failed ? " (failed)" : "", contact && i == bi ? " (baseline)" : "", r->dt, a, b, c, d, e);
         }
         if (contact)
             fputs("\nOrder: self-convergence, the least-squares slope of log max |Δz| between the runs at successive "
@@ -1114,8 +1114,8 @@ int cmd_compare(int argc, char **argv)
                                                                          : (double)NAN, "%.4f");
                 fmt_num(g, sizeof g, r->ev.first_contact_s, "%.3f");
                 fmt_num(h, sizeof h, r->ev.liftoff_s, "%.3f");
-                fprintf(f, "| %s | %s | %g | %s | %s | %s | %s | %s | %s | %s |%s\n", r->engine, r->integrator, r->dt, a, b,
-                        c, d, e, g, h, r->failed ? " (failed)" : "");
+                fprintf(f, "| %s | %s%s | %g | %s | %s | %s | %s | %s | %s | %s |\n", r->engine, r->integrator,
+                        r->failed ? " (failed)" : "", r->dt, a, b, c, d, e, g, h);
             }
             fputs("\nContact force: the obstacles' total normal force on the hull after each step; penetration: the "
                   "deepest point of the hull's collision shape beyond an obstacle (the libccd ruler when built in); "

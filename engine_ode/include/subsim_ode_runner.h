@@ -34,9 +34,9 @@ typedef enum ssOdeRunnerStepper {
  *  (subsim compare, dt 1-2 ms): from 5 sweeps on the resting contact force equals the net
  *  buoyancy to 1e-5 (1 sweep: 0.2 % off); the largest depth difference from dWorldStep falls
  *  from 8 mm (1 sweep) to 0.2-0.6 mm (5) and 0.05-0.15 mm (20), and no lower with 50 or 200
- *  sweeps (the 16 points per geom pair make the contact LCP's solution non-unique, so the two
- *  solvers share the load among them differently). In free motion (no joints) QuickStep and
- *  dWorldStep give the same trajectory to the last bit. */
+ *  sweeps (most likely because up to 16 points per geom pair make the contact LCP's solution
+ *  non-unique, and the two solvers share the load among them differently). In free motion
+ *  (no joints) QuickStep and dWorldStep give the same trajectory to the last bit. */
 #define SS_ODE_RUNNER_QUICKSTEP_ITERATIONS 20
 /** Allowed range of ssOdeRunnerOptions.quickstep_iterations. */
 #define SS_ODE_RUNNER_QUICKSTEP_MAX_ITERATIONS 10000
