@@ -258,6 +258,47 @@ static void test_contact(void)
     SS_CHECK("--engines ref on a contact scenario: nothing written", !exists(dir));
 }
 
+/* subsim run with an engine's integrator: summary.json names it; a wrong one is exit 2 with the
+ * valid names. Skipped for an engine not built in. */
+static void run_integrator(const char *engine, const char *integ, const char *detail)
+{
+    char buf[8192], args[2048], dir[512], p[600];
+    snprintf(dir, sizeof dir, "%s/run-%s-%s", tmp, engine, integ);
+    snprintf(args, sizeof args, "run '%s/scenarios/bb2_emergency_rise.yaml' --engine %s --integrator %s --duration 1 --no-plots --quiet --out '%s'",
+             src, engine, integ, dir);
+    int rc = run(args, buf, sizeof buf);
+    if (rc == 2 && strstr(buf, "not available in this build")) {
+        printf("%s not built: run --integrator %s skipped\n", engine, integ);
+        return;
+    }
+    char label[160];
+    snprintf(label, sizeof label, "run --engine %s --integrator %s: exit 0", engine, integ);
+    SS_CHECK_EQ_INT(label, 0, rc);
+    snprintf(p, sizeof p, "%s/summary.json", dir);
+    json_error_t e;
+    json_t *j = json_load_file(p, 0, &e);
+    snprintf(label, sizeof label, "run --engine %s --integrator %s: summary.json names it (%s)", engine, integ, detail);
+    SS_CHECK(label, j && !strcmp(json_string_value(json_object_get(j, "integrator")), integ) &&
+                        !strcmp(json_string_value(json_object_get(j, "integrator_detail")), detail));
+    json_decref(j);
+}
+
+static void run_integrator_bad(const char *engine, const char *integ, const char *needle)
+{
+    char buf[8192], args[2048], dir[512];
+    snprintf(dir, sizeof dir, "%s/run-bad-%s-%s", tmp, engine, integ);
+    snprintf(args, sizeof args, "run '%s/scenarios/bb2_emergency_rise.yaml' --engine %s --integrator %s --duration 1 --out '%s'", src,
+             engine, integ, dir);
+    int rc = run(args, buf, sizeof buf);
+    if (rc == 2 && strstr(buf, "not available in this build")) return;
+    char label[160];
+    snprintf(label, sizeof label, "run --engine %s --integrator %s: exit 2", engine, integ);
+    SS_CHECK_EQ_INT(label, 2, rc);
+    snprintf(label, sizeof label, "run --engine %s --integrator %s: the message lists '%s'", engine, integ, needle);
+    SS_CHECK(label, strstr(buf, needle) != NULL && strstr(buf, "--integrator") != NULL);
+    SS_CHECK("run with a bad integrator writes nothing", !exists(dir));
+}
+
 static void test_free(void)
 {
     json_t *j;
@@ -381,6 +422,17 @@ static void test_free(void)
         }
         json_decref(j);
     }
+
+    /* subsim run: the engines' integrators, validated per engine */
+    run_integrator("ode", "quickstep", "dWorldQuickStep, 20 SOR sweeps");
+    run_integrator("ode", "quickstep50", "dWorldQuickStep, 50 SOR sweeps");
+    run_integrator("ode", "dworldstep", "dWorldStep");
+    run_integrator("bullet", "substeps4", "stepSimulation(dt, 4, dt/4)");
+    run_integrator("bullet", "stepsimulation", "stepSimulation(dt, 1, dt)");
+    run_integrator_bad("ode", "rk4", "dworldstep, quickstep");
+    run_integrator_bad("bullet", "substeps0", "substeps<N> (N = 1..100)");
+    run_integrator_bad("bullet", "quickstep", "stepsimulation");
+    run_integrator_bad("ref", "substeps4", "rk4, adaptive");
 
     /* bad input: exit 2, the option named, nothing written */
     expect_bad("bad_dt0", "--dt 0", "--dt");
