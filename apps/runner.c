@@ -95,6 +95,13 @@ const char *runner_engine_names(void)
 #define QS_MAX 10000 /* SS_ODE_RUNNER_QUICKSTEP_MAX_ITERATIONS, also without ODE built in */
 #define QS_DEFAULT 20 /* SS_ODE_RUNNER_QUICKSTEP_ITERATIONS */
 #define SUB_MAX 100  /* SS_BULLET_RUNNER_MAX_SUBSTEPS */
+#ifdef SUBSIM_HAVE_ODE
+_Static_assert(QS_MAX == SS_ODE_RUNNER_QUICKSTEP_MAX_ITERATIONS, "QuickStep sweeps range");
+_Static_assert(QS_DEFAULT == SS_ODE_RUNNER_QUICKSTEP_ITERATIONS, "QuickStep default sweeps");
+#endif
+#ifdef SUBSIM_HAVE_BULLET
+_Static_assert(SUB_MAX == SS_BULLET_RUNNER_MAX_SUBSTEPS, "Bullet substeps range");
+#endif
 
 /* "<prefix><N>", N decimal without sign or leading zero, 1..max: N; else 0. */
 static int suffix_number(const char *s, const char *prefix, int max)
