@@ -49,7 +49,8 @@ static const char *COMPARE_HELP =
     "                  integrator, dt_s, max_abs_diff and rms_diff of z_m, pitch_deg, roll_deg,\n"
     "                  yaw_deg, u_mps, time_to_surface_s, wall_time_s, realtime_factor, ...,\n"
     "                  contact {max_penetration_m, peak_contact_force_n, final_contact_force_n,\n"
-    "                  final_net_buoyancy_n, first_contact_time_s, liftoff_time_s, ...}}],\n"
+    "                  mean_contact_force_end_n (last 1 s), final_net_buoyancy_n,\n"
+    "                  first_contact_time_s, liftoff_time_s, ...}}],\n"
     "                  convergence [{engine, integrator, order, ...}]: the least-squares slope of\n"
     "                  log max|dz| against log dt over the dt list (contact: between successive\n"
     "                  dts, self-convergence), iteration_error [QuickStep against dWorldStep at\n"
@@ -109,6 +110,8 @@ typedef struct Run {
     int contacts;            /* runner_engine_contacts: 1 contacts occurred, 0 none */
     ssContactStats cs;
     RunnerContactEvents ev;
+    double fmean_last, window; /* mean contact force over the last `window` s of the run (a
+                                  resting force: one step's sample can flicker, Bullet's does) */
 } Run;
 
 static void sample_of(const double *x, double t, Sample *s)
@@ -229,8 +232,10 @@ static int do_run(const ssScenario *base, const char *engine, const char *integ,
     }
     const double T = (double)kmax * out_dt, dur = base->run.duration, zs = base->run.surfaced_depth;
     double t0 = cli_now();
-    double tp = 0.0, zp = 0.0, zdp = 0.0, fc = 0.0;
+    double tp = 0.0, zp = 0.0, zdp = 0.0, fc = 0.0, fsum = 0.0;
+    long fn = 0;
     int have_prev = 0;
+    r->window = fmin(1.0, 0.25 * T);
     for (;;) {
         const double *x = eng->state(e);
         double t = eng->time(e);
@@ -271,10 +276,15 @@ static int do_run(const ssScenario *base, const char *engine, const char *integ,
             int npts = 0;
             runner_engine_contact_now(eng, e, &fc, NULL, &npts);
             runner_contact_events_step(&r->ev, eng->time(e), fc, npts);
+            if (eng->time(e) > T - r->window + 1e-9 && eng->time(e) <= T + 1e-9) {
+                fsum += fc;
+                fn++;
+            }
         }
     }
     r->wall = cli_now() - t0;
     r->sim_time = eng->time(e);
+    r->fmean_last = fn > 0 ? fsum / (double)fn : (double)NAN;
     if (contact) {
         int c = runner_engine_contacts(eng, e, &r->cs, &err);
         if (c < 0 && !r->failed) {
@@ -821,8 +831,8 @@ int cmd_compare(int argc, char **argv)
             if (!quiet) {
                 if (r->failed) fprintf(stderr, " FAILED: %s\n", r->failure);
                 else if (contact)
-                    fprintf(stderr, " max penetration %.2f mm, peak contact force %.0f N, final %.1f N (net buoyancy %.1f N), %.0fx real time\n",
-                            1e3 * r->cs.max_penetration, r->cs.peak_contact_force, r->cs.final_contact_force,
+                    fprintf(stderr, " max penetration %.2f mm, peak contact force %.0f N, mean at the end %.1f N (net buoyancy %.1f N), %.0fx real time\n",
+                            1e3 * r->cs.max_penetration, r->cs.peak_contact_force, r->fmean_last,
                             r->cs.final_net_buoyancy, r->wall > 0 ? r->sim_time / r->wall : 0.0);
                 else fprintf(stderr, " max |dz| %.3g m, max |dpitch| %.3g deg, %.0fx real time\n", r->max_d[0], r->max_d[1],
                              r->wall > 0 ? r->sim_time / r->wall : 0.0);
@@ -963,8 +973,10 @@ int cmd_compare(int argc, char **argv)
             json_object_set_new(c, "peak_contact_force_n", json_real(r->cs.peak_contact_force));
             json_object_set_new(c, "final_contact_force_n", json_real(r->cs.final_contact_force));
             json_object_set_new(c, "final_net_buoyancy_n", json_real(r->cs.final_net_buoyancy));
-            json_object_set_new(c, "final_force_over_net_buoyancy",
-                                jnum(fabs(r->cs.final_net_buoyancy) > 0 ? r->cs.final_contact_force / fabs(r->cs.final_net_buoyancy)
+            json_object_set_new(c, "mean_contact_force_end_n", jnum(r->fmean_last));
+            json_object_set_new(c, "mean_window_s", json_real(r->window));
+            json_object_set_new(c, "mean_force_over_net_buoyancy",
+                                jnum(fabs(r->cs.final_net_buoyancy) > 0 ? r->fmean_last / fabs(r->cs.final_net_buoyancy)
                                                                         : (double)NAN));
             json_object_set_new(c, "first_contact_time_s", jnum(r->ev.first_contact_s));
             json_object_set_new(c, "liftoff_time_s", jnum(r->ev.liftoff_s));
@@ -1101,23 +1113,26 @@ int cmd_compare(int argc, char **argv)
         if (contact) {
             fputs("\n## Contact statistics\n\n"
                   "| engine | integrator | dt (s) | max penetration (mm) | peak contact force (N) | final contact force (N) "
-                  "| final net buoyancy (N) | final force / net buoyancy | first contact (s) | lift-off (s) |\n"
-                  "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|\n", f);
+                  "| mean force, end (N) | final net buoyancy (N) | mean force / net buoyancy | first contact (s) "
+                  "| lift-off (s) |\n|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n", f);
             for (int i = 0; i < nr; i++) {
                 const Run *r = &runs[i];
-                char a[32], b[32], c[32], d[32], e[32], g[32], h[32];
+                char a[32], b[32], c[32], m[32], d[32], e[32], g[32], h[32];
                 fmt_num(a, sizeof a, 1e3 * r->cs.max_penetration, "%.3f");
                 fmt_num(b, sizeof b, r->cs.peak_contact_force, "%.1f");
                 fmt_num(c, sizeof c, r->cs.final_contact_force, "%.2f");
+                fmt_num(m, sizeof m, r->fmean_last, "%.2f");
                 fmt_num(d, sizeof d, r->cs.final_net_buoyancy, "%.2f");
-                fmt_num(e, sizeof e, fabs(r->cs.final_net_buoyancy) > 0 ? r->cs.final_contact_force / fabs(r->cs.final_net_buoyancy)
+                fmt_num(e, sizeof e, fabs(r->cs.final_net_buoyancy) > 0 ? r->fmean_last / fabs(r->cs.final_net_buoyancy)
                                                                          : (double)NAN, "%.4f");
                 fmt_num(g, sizeof g, r->ev.first_contact_s, "%.3f");
                 fmt_num(h, sizeof h, r->ev.liftoff_s, "%.3f");
-                fprintf(f, "| %s | %s%s | %g | %s | %s | %s | %s | %s | %s | %s |\n", r->engine, r->integrator,
-                        r->failed ? " (failed)" : "", r->dt, a, b, c, d, e, g, h);
+                fprintf(f, "| %s | %s%s | %g | %s | %s | %s | %s | %s | %s | %s | %s |\n", r->engine, r->integrator,
+                        r->failed ? " (failed)" : "", r->dt, a, b, c, m, d, e, g, h);
             }
-            fputs("\nContact force: the obstacles' total normal force on the hull after each step; penetration: the "
+            fputs("\nContact force: the obstacles' total normal force on the hull after each step (final: after the "
+                  "last one; mean, end: its mean over the last second of the run, or the last quarter if shorter - a "
+                  "resting force, where one step's value can flicker); penetration: the "
                   "deepest point of the hull's collision shape beyond an obstacle (the libccd ruler when built in); "
                   "peak contact force: the largest after any (sub)step, at the impact an impulse over one step, so it "
                   "grows as dt shrinks; first contact: the end of the first step with a contact point; lift-off: the "

@@ -162,16 +162,18 @@ static void check_contact_run(json_t *r, const char *what, int ice)
     const double pen = num(c, "max_penetration_m", NULL), fin = num(c, "final_contact_force_n", NULL),
                  nb = num(c, "final_net_buoyancy_n", NULL), peak = num(c, "peak_contact_force_n", NULL),
                  t1 = num(c, "first_contact_time_s", NULL), lo = num(c, "liftoff_time_s", NULL);
-    printf("%s %s %s dt %g: max penetration %.3f mm, peak %.0f N, final %.2f N, net buoyancy %.2f N, first contact "
-           "%.3f s, lift-off %.3f s, max|dz| vs baseline %.3g m\n",
-           what, eng, integ, num(r, "dt_s", NULL), 1e3 * pen, peak, fin, nb, t1, lo, num(r, "max_abs_diff", "z_m"));
+    printf("%s %s %s dt %g: max penetration %.3f mm, peak %.0f N, final %.2f N, mean at the end %.2f N, net buoyancy "
+           "%.2f N, first contact %.3f s, lift-off %.3f s, max|dz| vs baseline %.3g m\n",
+           what, eng, integ, num(r, "dt_s", NULL), 1e3 * pen, peak, fin, num(c, "mean_contact_force_end_n", NULL), nb, t1, lo,
+           num(r, "max_abs_diff", "z_m"));
     snprintf(label, sizeof label, "%s %s %s: penetration in [0, 5 mm]", what, eng, integ);
     SS_CHECK(label, pen >= 0.0 && pen <= 0.005);
     snprintf(label, sizeof label, "%s %s %s: contact steps > 0", what, eng, integ);
     SS_CHECK(label, num(c, "contact_steps", NULL) > 0);
     if (ice) {
-        snprintf(label, sizeof label, "%s %s %s: at rest, contact force = net buoyancy (2 %%)", what, eng, integ);
-        SS_CHECK_REL(label, nb, fin, 0.02, 0.0);
+        /* at rest: the mean over the last second (one step's value can flicker in Bullet) */
+        snprintf(label, sizeof label, "%s %s %s: at rest, mean contact force = net buoyancy (2 %%)", what, eng, integ);
+        SS_CHECK_REL(label, nb, num(c, "mean_contact_force_end_n", NULL), 0.02, 0.0);
         snprintf(label, sizeof label, "%s %s %s: net buoyancy ~ +480 N (both tanks blown)", what, eng, integ);
         SS_CHECK_NEAR(label, 480.0, nb, 10.0);
         snprintf(label, sizeof label, "%s %s %s: first contact during the rise (12..16 s)", what, eng, integ);

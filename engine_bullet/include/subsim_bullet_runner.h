@@ -11,8 +11,9 @@
  * the same internal steps as one call (engine_bullet/tests/test_bullet.c checks it). state()
  * points at the instance's copy of sim.h's state vector, refreshed by create and step. The
  * contact statistics are taken after every internal substep (contact_steps counts substeps; the
- * peak force and the deepest penetration are over all of them); contact_now gives the step's
- * last substep. No Bullet or C++ type appears here. */
+ * peak force and the deepest penetration are over all of them); the step's force (contact_now,
+ * final_contact_force) is its impulse over dt, the mean over its substeps, and contact_now's
+ * penetration and points are the last substep's. No Bullet or C++ type appears here. */
 #ifndef SUBSIM_BULLET_RUNNER_H
 #define SUBSIM_BULLET_RUNNER_H
 

@@ -225,6 +225,7 @@ ssStatus ss_bullet_runner_step(void *self, double dt, ssError *err)
     }
     /* N substeps of h = dt/N, one stepSimulation(h, 1, h) each (the header says why) */
     const double h = r->substeps == 1 ? dt : dt / r->substeps;
+    double fsum = 0.0;
     for (int k = 0; k < r->substeps; k++) {
         int n = ss_bullet_world_step(r->world, h, 1, h);
         ssStatus st = ss_bullet_sub_error(r->sub, err);
@@ -237,7 +238,14 @@ ssStatus ss_bullet_runner_step(void *self, double dt, ssError *err)
             }
             return SS_ERR_NUMERIC;
         }
-        if (r->pts) contact_measure(r); /* every substep: the peak force and depth over all of them */
+        if (r->pts) { /* every substep: the peak force and depth over all of them */
+            contact_measure(r);
+            fsum += r->force_now;
+        }
+    }
+    if (r->pts && r->substeps > 1) { /* the step's force: its impulse over dt, the substeps' mean */
+        r->force_now = fsum / r->substeps;
+        r->stats.final_contact_force = r->force_now;
     }
     return ss_bullet_sub_state(r->sub, r->x, err);
 }
