@@ -5,7 +5,8 @@
  * model's initial state, z up, sea at z = 0. ODE is initialised per instance (dInitODE2 in
  * create, dCloseODE in destroy; ODE counts the calls, so instances may coexist).
  *
- * step(dt) = ss_ode_sub_prestep + dSpaceCollide + dWorldStep(dt) + dJointGroupEmpty. When the
+ * step(dt) = ss_ode_sub_prestep + dSpaceCollide + dWorldStep(dt) + dJointGroupEmpty (or
+ * dWorldQuickStep(dt) instead of dWorldStep, chosen at creation: ssOdeRunnerOptions). When the
  * scenario has obstacles (sim.h ssObstaclesDef) they are static geoms in the space (the ice a
  * box, the seabed a plane) and the collision callback joins the hull's geoms to them with contact
  * joints whose surface comes from ss_ode_sub_contact_surface (softness from the hull's engine
@@ -21,14 +22,48 @@
 extern "C" {
 #endif
 
+/** The stepper the runner calls after the collision pass. */
+typedef enum ssOdeRunnerStepper {
+    SS_ODE_RUNNER_WORLDSTEP = 0, /**< dWorldStep: dense, exact LCP (default; engines.md) */
+    SS_ODE_RUNNER_QUICKSTEP = 1  /**< dWorldQuickStep: iterative SOR-LCP, quickstep_iterations
+                                      sweeps (ODE's SOR factor 1.3 kept); in free motion (no
+                                      joints) it integrates like dWorldStep, in contact the
+                                      contact forces carry its iteration error */
+} ssOdeRunnerStepper;
+
+/** Default QuickStep sweeps, ODE's own default. Measured on scenarios/ice_surfacing.yaml
+ *  (subsim compare, dt 1-2 ms): from 5 sweeps on the resting contact force equals the net
+ *  buoyancy to 1e-5 (1 sweep: 0.2 % off); the largest depth difference from dWorldStep falls
+ *  from 8 mm (1 sweep) to 0.2-0.6 mm (5) and 0.05-0.15 mm (20), and no lower with 50 or 200
+ *  sweeps (most likely because up to 16 points per geom pair make the contact LCP's solution
+ *  non-unique, and the two solvers share the load among them differently). In free motion
+ *  (no joints) QuickStep and dWorldStep give the same trajectory to the last bit. */
+#define SS_ODE_RUNNER_QUICKSTEP_ITERATIONS 20
+/** Allowed range of ssOdeRunnerOptions.quickstep_iterations. */
+#define SS_ODE_RUNNER_QUICKSTEP_MAX_ITERATIONS 10000
+
+/** How the runner steps its world (ss_ode_runner_create_with). */
+typedef struct ssOdeRunnerOptions {
+    ssOdeRunnerStepper stepper;  /**< default SS_ODE_RUNNER_WORLDSTEP */
+    int quickstep_iterations;    /**< QuickStep only: 1..SS_ODE_RUNNER_QUICKSTEP_MAX_ITERATIONS
+                                      (dWorldSetQuickStepNumIterations); default
+                                      SS_ODE_RUNNER_QUICKSTEP_ITERATIONS */
+} ssOdeRunnerOptions;
+
+/** dWorldStep, QuickStep iterations SS_ODE_RUNNER_QUICKSTEP_ITERATIONS. */
+ssOdeRunnerOptions ss_ode_runner_default_options(void);
+/** As ss_ode_runner_create with a stepper choice (opt NULL: the defaults). SS_ERR_INVALID for
+ *  an unknown stepper or iterations out of range. */
+void *ss_ode_runner_create_with(const ssModel *model, const ssOdeRunnerOptions *opt, ssError *err);
 /** A runner for the model (see above): its own ODE world, space, obstacles and submarine at the
- *  model's initial state. The model must outlive the runner.
+ *  model's initial state, stepped by dWorldStep (= ss_ode_runner_create_with(model, NULL,
+ *  err)). The model must outlive the runner.
  *  @return the runner (owned by the caller: ss_ode_runner_destroy()), or NULL with err filled
  *          (SS_ERR_NOMEM, or ss_ode_sub_create()'s error). */
 void *ss_ode_runner_create(const ssModel *model, ssError *err);
 /** Destroys the runner, its submarine, obstacles, space and world (dCloseODE). NULL: no-op. */
 void ss_ode_runner_destroy(void *self);
-/** One step of dt seconds (> 0): prestep, collisions, dWorldStep. Errors of
+/** One step of dt seconds (> 0): prestep, collisions, the stepper (dWorldStep or QuickStep). Errors of
  *  ss_ode_sub_prestep() / ss_ode_sub_state() (SS_ERR_INVALID, SS_ERR_NUMERIC). */
 ssStatus ss_ode_runner_step(void *self, double dt, ssError *err);
 /** The runner's clock, s (ss_ode_sub_time()). */
