@@ -122,8 +122,10 @@ int ss_bench_scenario(const char *path, const char *engine, int json)
     }
     const int *g = sc.boat.n_tanks > 0 ? sc.boat.tanks[0].tank.grid : NULL;
     if (json) {
+        const char *integ = strcmp(engine, "ref") ? runner_default_integrator(engine)
+                                                  : (sc.run.integrator == SS_INTEGRATOR_RK4 ? "rk4" : "adaptive");
         json_t *o = json_pack("{s:s,s:s,s:f,s:s}", "scenario", sc.name, "engine", engine, "dt_s", sc.run.dt,
-                              "integrator", sc.run.integrator == SS_INTEGRATOR_RK4 ? "rk4" : "adaptive");
+                              "integrator", integ ? integ : "?");
         json_object_set_new(o, "scenario_grid", g ? json_pack("[i,i,i]", g[0], g[1], g[2]) : json_null());
         json_object_set_new(o, "paper_grid", json_pack("[i,i,i]", 50, 100, 100));
         json_object_set_new(o, "repeats", json_integer(BENCH_REPEATS));
