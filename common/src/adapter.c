@@ -11,14 +11,6 @@
 
 /* ---- small quaternion helpers (w, x, y, z) -------------------------------------------------- */
 
-static void quat_mul(const double a[4], const double b[4], double out[4])
-{
-    out[0] = a[0] * b[0] - a[1] * b[1] - a[2] * b[2] - a[3] * b[3];
-    out[1] = a[0] * b[1] + a[1] * b[0] + a[2] * b[3] - a[3] * b[2];
-    out[2] = a[0] * b[2] - a[1] * b[3] + a[2] * b[0] + a[3] * b[1];
-    out[3] = a[0] * b[3] + a[1] * b[2] - a[2] * b[1] + a[3] * b[0];
-}
-
 static void quat_normalise(double q[4])
 {
     double n = sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
@@ -121,24 +113,18 @@ void ss_frame_pos_from_ned(const ssFrameMap *map, const double p[3], double out[
     ss_m3_tmulv(SS_CM3(map->C), d, out);
 }
 
+/* C is a signed permutation with det +1 (the engine's axes are the world's, relabelled), so the
+ * conjugation c q c* of a quaternion keeps w and maps its vector part by C: exact, no renormalising */
 void ss_frame_quat_to_ned(const ssFrameMap *map, const double qe[4], double qn[4])
 {
-    const double *c = map->c_quat;
-    const double cc[4] = {c[0], -c[1], -c[2], -c[3]};
-    double t[4];
-    quat_mul(c, qe, t);
-    quat_mul(t, cc, qn);
-    quat_normalise(qn);
+    qn[0] = qe[0];
+    ss_m3_mulv(SS_CM3(map->C), qe + 1, qn + 1);
 }
 
 void ss_frame_quat_from_ned(const ssFrameMap *map, const double qn[4], double qe[4])
 {
-    const double *c = map->c_quat;
-    const double cc[4] = {c[0], -c[1], -c[2], -c[3]};
-    double t[4];
-    quat_mul(cc, qn, t);
-    quat_mul(t, c, qe);
-    quat_normalise(qe);
+    qe[0] = qn[0];
+    ss_m3_tmulv(SS_CM3(map->C), qn + 1, qe + 1);
 }
 
 void ss_frame_tensor_from_frd(const ssFrameMap *map, const double I[3][3], double out[3][3])

@@ -69,8 +69,10 @@ struct ssBulletSub {
     double t;
     double x[SS_MAX_STATE];
     ssLoads loads;
-    ssEngineMass em; /* what the body holds now: true mass properties (FRD), M_A (about O), the
-                        split, the engine tensor in engine body axes; em.valid once pushed */
+    ssEngineMass em_buf[2]; /* two buffers: the push fills the other one and flips (no copy) */
+    ssEngineMass *em;       /* what the body holds now (one of em_buf): true mass properties (FRD),
+                               M_A (about O), the split, the engine tensor in engine body axes;
+                               em->valid once pushed */
     double am_scale;
     double diag[3];
     ssAdapterHistory hist; /* last substep's velocities, for the residual's acceleration */
@@ -305,7 +307,7 @@ static ssStatus body_state(const ssBulletSub *s, double *x, ssError *err)
     ssStatus st = check_body(&eb, s->t, err);
     if (st != SS_OK) return st;
     for (int i = 13; i < s->nstate; i++) x[i] = s->x[i];
-    ss_frame_state_from_engine(&s->map, &eb, s->em.mass.com, x);
+    ss_frame_state_from_engine(&s->map, &eb, s->em->mass.com, x);
     return SS_OK;
 }
 
@@ -322,12 +324,12 @@ static void update_children(ssBulletSub *s)
  * here too */
 static ssStatus push_mass(ssBulletSub *s, const ssMassProps *mp, const double ma[6][6], bool in_tick, ssError *err)
 {
-    if (ss_adapter_mass_unchanged(&s->em, mp, ma, s->am_scale)) return SS_OK;
-    ssEngineMass nm;
-    ssStatus st = ss_adapter_mass_target(&s->map, mp, ma, s->def.added_mass, s->am_scale, &s->em, &nm, err);
+    if (ss_adapter_mass_unchanged(s->em, mp, ma, s->am_scale)) return SS_OK;
+    ssEngineMass *nm = s->em == &s->em_buf[0] ? &s->em_buf[1] : &s->em_buf[0];
+    ssStatus st = ss_adapter_mass_target(&s->map, mp, ma, s->def.added_mass, s->am_scale, s->em, nm, err);
     if (st != SS_OK) return st;
-    const double(*Ib)[3] = nm.inertia_b;
-    const double *cb = nm.com_b;
+    const double(*Ib)[3] = nm->inertia_b;
+    const double *cb = nm->com_b;
     /* principal frame relative to the previous one: continuous through eigenvalue crossings */
     btMatrix3x3 I(Ib[0][0], Ib[0][1], Ib[0][2], Ib[1][0], Ib[1][1], Ib[1][2], Ib[2][0], Ib[2][1], Ib[2][2]);
     btMatrix3x3 M = s->Q.transpose() * I * s->Q, rot;
@@ -349,7 +351,7 @@ static ssStatus push_mass(ssBulletSub *s, const ssMassProps *mp, const double ma
     double shift = (cn - s->c).length();
     s->Q = Qn;
     s->c = cn;
-    s->body->setMassProps(nm.split.engine_mass, dg);
+    s->body->setMassProps(nm->split.engine_mass, dg);
     s->body->setCenterOfMassTransform(Twb);
     s->body->updateInertiaTensor();
     s->body->setLinearVelocity(vn);
@@ -357,8 +359,8 @@ static ssStatus push_mass(ssBulletSub *s, const ssMassProps *mp, const double ma
     if (!in_tick && s->body->getBroadphaseHandle()) s->world->updateSingleAabb(s->body);
     s->body->activate(true);
     if (shift > s->stats.com_shift_max) s->stats.com_shift_max = shift;
-    if (s->em.valid && turn > s->stats.axes_turn_max) s->stats.axes_turn_max = turn;
-    s->em = nm;
+    if (s->em->valid && turn > s->stats.axes_turn_max) s->stats.axes_turn_max = turn;
+    s->em = nm; /* on an error above s->em is untouched */
     put3(dg, s->diag);
     return SS_OK;
 }
@@ -471,7 +473,7 @@ static ssStatus substep(ssBulletSub *s, double dt, bool timed, ssError *err)
     if (st != SS_OK) return st;
     st = push_mass(s, &s->loads.mass, SS_CONST_M6(s->loads.ma), true, err);
     if (st != SS_OK) return st;
-    st = ss_adapter_step_wrench(&s->map, &s->loads, &s->em.split, x,
+    st = ss_adapter_step_wrench(&s->map, &s->loads, &s->em->split, x,
                                 s->def.accel == SS_BULLET_ACCEL_PREDICTED ? dx + 7 : nullptr, dt,
                                 s->t, &s->hist, s->nudot, s->force_w, s->torque_w, err);
     if (st != SS_OK) return st;
@@ -483,7 +485,7 @@ static ssStatus substep(ssBulletSub *s, double dt, bool timed, ssError *err)
     s->stats.steps++;
     if (s->def.rho_check_interval > 0 && s->stats.steps % s->def.rho_check_interval == 0) {
         /* a re-balanced scale takes effect at the next push */
-        s->am_scale = ss_adapter_rho_check(&s->em.split, s->def.max_spectral_radius,
+        s->am_scale = ss_adapter_rho_check(&s->em->split, s->def.max_spectral_radius,
                                            s->def.balance_added_mass, s->am_scale,
                                            &s->stats.spectral_radius_max,
                                            &s->stats.spectral_radius_exceeded);
@@ -568,6 +570,7 @@ extern "C" ssBulletSub *ss_bullet_sub_create(void *world, const ssModel *model, 
         ss_error_set(err, SS_ERR_NOMEM, "bullet.sub", "out of memory");
         return nullptr;
     }
+    s->em = &s->em_buf[0];
     s->world = static_cast<btDiscreteDynamicsWorld *>(static_cast<btDynamicsWorld *>(world));
     s->model = model;
     s->def = def;
@@ -611,7 +614,7 @@ extern "C" ssBulletSub *ss_bullet_sub_create(void *world, const ssModel *model, 
     if (def.hull_shape == SS_BULLET_HULL_NONE)
         s->body->setCollisionFlags(s->body->getCollisionFlags() | btCollisionObject::CF_NO_CONTACT_RESPONSE);
     /* pose at the initial state with the body frame at the initial COM, then the first push */
-    s->em.mass = s->loads.mass;
+    s->em->mass = s->loads.mass;
     {
         double cb[3];
         ss_frame_vec_from_ned(&s->map, s->loads.mass.com, cb);
@@ -619,7 +622,7 @@ extern "C" ssBulletSub *ss_bullet_sub_create(void *world, const ssModel *model, 
         update_children(s);
     }
     ss_model_initial_state(model, x0);
-    ss_frame_state_to_engine(&s->map, x0, s->em.mass.com, &eb);
+    ss_frame_state_to_engine(&s->map, x0, s->em->mass.com, &eb);
     write_body(s, &eb);
     if (push_mass(s, &s->loads.mass, SS_CONST_M6(s->loads.ma), false, err) != SS_OK) goto bad;
     s->world->addRigidBody(s->body, def.collision_group, def.collision_mask);
@@ -680,7 +683,7 @@ extern "C" ssStatus ss_bullet_sub_set_state(ssBulletSub *s, const double *x, ssE
     double qn = std::sqrt(x[3] * x[3] + x[4] * x[4] + x[5] * x[5] + x[6] * x[6]);
     if (!(qn > 1e-9)) return ss_error_set(err, SS_ERR_INVALID, "state.quaternion", "the attitude quaternion has norm %g: expected a unit quaternion", qn);
     ssEngineBody eb;
-    ss_frame_state_to_engine(&s->map, x, s->em.mass.com, &eb);
+    ss_frame_state_to_engine(&s->map, x, s->em->mass.com, &eb);
     write_body(s, &eb);
     for (int i = 13; i < s->nstate; i++) s->x[i] = x[i];
     s->hist.have_prev = 0;
@@ -742,9 +745,9 @@ extern "C" void ss_bullet_sub_applied(const ssBulletSub *s, ssBulletApplied *o)
 {
     std::memset(o, 0, sizeof *o);
     if (!s) return;
-    o->mass = s->em.mass;
-    o->split = s->em.split;
-    std::memcpy(o->engine_inertia_b, s->em.inertia_b, sizeof s->em.inertia_b);
+    o->mass = s->em->mass;
+    o->split = s->em->split;
+    std::memcpy(o->engine_inertia_b, s->em->inertia_b, sizeof s->em->inertia_b);
     for (int i = 0; i < 3; i++)
         for (int j = 0; j < 3; j++) o->principal[i][j] = s->Q[i][j];
     std::memcpy(o->diag, s->diag, sizeof s->diag);

@@ -32,10 +32,11 @@ struct ssOdeSub {
     double t;                 /* clock of the next prestep, s */
     double x[SS_MAX_STATE];   /* [13..nstate): the states ODE does not integrate */
     ssLoads loads;            /* of the last prestep */
-    ssEngineMass em;          /* what the body holds now: the true mass properties (FRD), the
-                                 M_A (about O), the split, the engine tensor (engine body axes)
-                                 and the body origin = COM relative to O (engine body axes);
-                                 em.valid once dBodySetMass has been called */
+    ssEngineMass em_buf[2];   /* two buffers: the push fills the other one and flips (no copy) */
+    ssEngineMass *em;         /* what the body holds now (one of em_buf): the true mass
+                                 properties (FRD), the M_A (about O), the split, the engine
+                                 tensor (engine body axes) and the body origin = COM relative to
+                                 O (engine body axes); em->valid once dBodySetMass was called */
     double am_scale;          /* engine-body scale of the split (balancing) */
     ssAdapterHistory hist;    /* last prestep's velocities, for the residual's acceleration */
     double nudot[6];
@@ -169,14 +170,14 @@ static ssStatus push_mass(ssOdeSub *s, const ssMassProps *mp, const double ma[6]
 {
     /* nothing changed (tanks empty or full and not re-levelling, M_A at full submergence):
      * the body already holds exactly this */
-    if (ss_adapter_mass_unchanged(&s->em, mp, ma, s->am_scale)) return SS_OK;
-    ssEngineMass nm;
-    ssStatus st = ss_adapter_mass_target(&s->map, mp, ma, s->def.added_mass, s->am_scale, &s->em, &nm, err);
+    if (ss_adapter_mass_unchanged(s->em, mp, ma, s->am_scale)) return SS_OK;
+    ssEngineMass *nm = s->em == &s->em_buf[0] ? &s->em_buf[1] : &s->em_buf[0];
+    ssStatus st = ss_adapter_mass_target(&s->map, mp, ma, s->def.added_mass, s->am_scale, s->em, nm, err);
     if (st != SS_OK) return st;
     /* (the split validated the engine body: mass > 0, tensor symmetric positive definite with
      * a margin, so dBodySetMass's own check cannot fail and abort) */
-    const double *cb = nm.com_b;
-    double dc[3] = {cb[0] - s->em.com_b[0], cb[1] - s->em.com_b[1], cb[2] - s->em.com_b[2]};
+    const double *cb = nm->com_b;
+    double dc[3] = {cb[0] - s->em->com_b[0], cb[1] - s->em->com_b[1], cb[2] - s->em->com_b[2]};
     if (dc[0] != 0.0 || dc[1] != 0.0 || dc[2] != 0.0) {
         double R[3][3], Rdc[3], wxr[3];
         body_rotation(s->body, R);
@@ -194,19 +195,19 @@ static ssStatus push_mass(ssOdeSub *s, const ssMassProps *mp, const double ma[6]
         if (shift > s->stats.com_shift_max) s->stats.com_shift_max = shift;
     }
     /* ODE's dBodySetMass checks and inverts the tensor: skip it when nothing changed */
-    if (!s->em.valid || nm.split.engine_mass != s->em.split.engine_mass ||
-        memcmp(nm.inertia_b, s->em.inertia_b, sizeof nm.inertia_b) != 0) {
+    if (!s->em->valid || nm->split.engine_mass != s->em->split.engine_mass ||
+        memcmp(nm->inertia_b, s->em->inertia_b, sizeof nm->inertia_b) != 0) {
         /* the dMass fields directly (public in ode/mass.h): dMassSetParameters would check
          * positive-definiteness once more by a Cholesky factorisation (libode 0.16 does so on
          * every call), which the split's own check already guarantees */
         dMass m;
         dMassSetZero(&m);
-        m.mass = nm.split.engine_mass;
+        m.mass = nm->split.engine_mass;
         for (int i = 0; i < 3; i++)
-            for (int j = 0; j < 3; j++) m.I[i * 4 + j] = nm.inertia_b[i][j];
+            for (int j = 0; j < 3; j++) m.I[i * 4 + j] = nm->inertia_b[i][j];
         dBodySetMass(s->body, &m);
     }
-    s->em = nm;
+    s->em = nm; /* on an error above s->em is untouched */
     return SS_OK;
 }
 
@@ -337,7 +338,7 @@ static void attach_geom(ssOdeSub *s, int g, const double p_frd[3], const double 
     dGeomSetBody(s->geoms[g], s->body);
     dGeomSetOffsetRotation(s->geoms[g], R);
     for (int i = 0; i < 3; i++) s->geom_pos_b[g][i] = pb[i];
-    dGeomSetOffsetPosition(s->geoms[g], pb[0] - s->em.com_b[0], pb[1] - s->em.com_b[1], pb[2] - s->em.com_b[2]);
+    dGeomSetOffsetPosition(s->geoms[g], pb[0] - s->em->com_b[0], pb[1] - s->em->com_b[1], pb[2] - s->em->com_b[2]);
     dGeomSetData(s->geoms[g], s);
     dGeomSetCategoryBits(s->geoms[g], s->def.category_bits);
     dGeomSetCollideBits(s->geoms[g], s->def.collide_bits);
@@ -432,6 +433,7 @@ ssOdeSub *ss_ode_sub_create(dWorldID world, dSpaceID space, const ssModel *model
         ss_error_set(err, SS_ERR_NOMEM, "ode.sub", "out of memory");
         return NULL;
     }
+    s->em = &s->em_buf[0];
     s->world = world;
     s->space = space;
     s->model = model;
@@ -469,10 +471,10 @@ ssOdeSub *ss_ode_sub_create(dWorldID world, dSpaceID space, const ssModel *model
     dBodySetAngularDamping(s->body, 0);
     dBodySetMaxAngularSpeed(s->body, dInfinity);
     dBodySetGyroscopicMode(s->body, 1);     /* implicit gyroscopic term (engines.md) */
-    ss_frame_vec_from_ned(&s->map, s->loads.mass.com, s->em.com_b);
-    s->em.mass = s->loads.mass;
+    ss_frame_vec_from_ned(&s->map, s->loads.mass.com, s->em->com_b);
+    s->em->mass = s->loads.mass;
     ssEngineBody eb;
-    ss_frame_state_to_engine(&s->map, x0, s->em.mass.com, &eb);
+    ss_frame_state_to_engine(&s->map, x0, s->em->mass.com, &eb);
     write_body(s->body, &eb);
     if (build_geoms(s, err) != SS_OK) goto fail;
     if (push_mass(s, &s->loads.mass, SS_CONST_M6(s->loads.ma), err) != SS_OK) goto fail;
@@ -491,7 +493,7 @@ static ssStatus body_state(const ssOdeSub *s, double *x, ssError *err)
     ssStatus st = check_body(&eb, s->t, err);
     if (st != SS_OK) return st;
     for (int i = 13; i < s->nstate; i++) x[i] = s->x[i];
-    ss_frame_state_from_engine(&s->map, &eb, s->em.mass.com, x);
+    ss_frame_state_from_engine(&s->map, &eb, s->em->mass.com, x);
     return SS_OK;
 }
 
@@ -525,7 +527,7 @@ static ssStatus prestep(ssOdeSub *s, double dt, int timed, ssError *err)
     if (st != SS_OK) return st;
     st = push_mass(s, &s->loads.mass, SS_CONST_M6(s->loads.ma), err);
     if (st != SS_OK) return st;
-    st = ss_adapter_step_wrench(&s->map, &s->loads, &s->em.split, x,
+    st = ss_adapter_step_wrench(&s->map, &s->loads, &s->em->split, x,
                                 s->def.accel == SS_ODE_ACCEL_PREDICTED ? dx + 7 : NULL, dt, s->t,
                                 &s->hist, s->nudot, s->force_w, s->torque_w, err);
     if (st != SS_OK) return st;
@@ -536,7 +538,7 @@ static ssStatus prestep(ssOdeSub *s, double dt, int timed, ssError *err)
     s->stats.steps++;
     if (s->def.rho_check_interval > 0 && s->stats.steps % s->def.rho_check_interval == 0) {
         /* a re-balanced scale takes effect at the next push */
-        s->am_scale = ss_adapter_rho_check(&s->em.split, s->def.max_spectral_radius,
+        s->am_scale = ss_adapter_rho_check(&s->em->split, s->def.max_spectral_radius,
                                            s->def.balance_added_mass, s->am_scale,
                                            &s->stats.spectral_radius_max,
                                            &s->stats.spectral_radius_exceeded);
@@ -559,7 +561,7 @@ ssStatus ss_ode_sub_set_state(ssOdeSub *s, const double *x, ssError *err)
     ssStatus st = check_state_vec(x, s->nstate, err);
     if (st != SS_OK) return st;
     ssEngineBody eb;
-    ss_frame_state_to_engine(&s->map, x, s->em.mass.com, &eb);
+    ss_frame_state_to_engine(&s->map, x, s->em->mass.com, &eb);
     write_body(s->body, &eb);
     for (int i = 13; i < s->nstate; i++) s->x[i] = x[i];
     s->hist.have_prev = 0;
@@ -600,7 +602,7 @@ ssStatus ss_ode_sub_contact_surface(const ssOdeSub *s, double dt, int n, dSurfac
     if (!s || !o) return ss_error_set(err, SS_ERR_INVALID, "sub", "NULL argument");
     if (!(isfinite(dt) && dt > 0.0)) return ss_error_set(err, SS_ERR_INVALID, "dt", "dt = %g s: expected a finite number > 0", dt);
     if (n < 1) return ss_error_set(err, SS_ERR_INVALID, "n_contacts", "n_contacts = %d: expected >= 1", n);
-    const double M = s->em.split.engine_mass, w = 2.0 * 3.14159265358979323846 / s->def.contact_period;
+    const double M = s->em->split.engine_mass, w = 2.0 * 3.14159265358979323846 / s->def.contact_period;
     const double kp = M * w * w, kd = 2.0 * s->def.contact_damping_ratio * sqrt(kp * M);
     memset(o, 0, sizeof *o);
     o->mode = dContactSoftERP | dContactSoftCFM | dContactApprox1;
@@ -668,10 +670,10 @@ void ss_ode_sub_applied(const ssOdeSub *s, ssOdeApplied *o)
 {
     memset(o, 0, sizeof *o);
     if (!s) return;
-    o->mass = s->em.mass;
-    o->split = s->em.split;
-    memcpy(o->engine_inertia_b, s->em.inertia_b, sizeof s->em.inertia_b);
-    memcpy(o->com_b, s->em.com_b, sizeof s->em.com_b);
+    o->mass = s->em->mass;
+    o->split = s->em->split;
+    memcpy(o->engine_inertia_b, s->em->inertia_b, sizeof s->em->inertia_b);
+    memcpy(o->com_b, s->em->com_b, sizeof s->em->com_b);
     memcpy(o->force_w, s->force_w, sizeof s->force_w);
     memcpy(o->torque_w, s->torque_w, sizeof s->torque_w);
     memcpy(o->nudot, s->nudot, sizeof s->nudot);
@@ -690,5 +692,5 @@ void ss_ode_sub_stats(const ssOdeSub *s, ssOdeStats *o)
 
 double ss_ode_sub_spectral_radius(const ssOdeSub *s)
 {
-    return s ? ss_added_mass_spectral_radius(&s->em.split) : (double)NAN;
+    return s ? ss_added_mass_spectral_radius(&s->em->split) : (double)NAN;
 }
