@@ -13,6 +13,7 @@ add_library(subsim_common
   src/sim.c
   src/error.c
   src/adapter.c
+  src/floater.c
 )
 add_library(subsim::common ALIAS subsim_common)
 target_include_directories(subsim_common

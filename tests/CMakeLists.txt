@@ -18,6 +18,7 @@ subsim_test(massprops SOURCES test_massprops.c LIBS subsim::common LABELS common
 subsim_test(blow SOURCES test_blow.c LIBS subsim::common LABELS common)
 subsim_test(adapter SOURCES test_adapter.c LIBS subsim::common LABELS common)
 subsim_test(hydro SOURCES test_hydro.c LIBS subsim::common LABELS common)
+subsim_test(floater SOURCES test_floater.c LIBS subsim::common LABELS "common;scene")
 subsim_test(sim SOURCES test_sim.c LIBS subsim::common LABELS "common;slow")
 add_test(NAME sim_quick COMMAND test_sim quick)
 set_tests_properties(sim_quick PROPERTIES LABELS common TIMEOUT 600)
