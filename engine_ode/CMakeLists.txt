@@ -8,6 +8,7 @@ message(STATUS "subsim: ODE ${ODE_VERSION} found - building the ODE adapter")
 add_library(subsim_ode
   src/subsim_ode.c
   src/ode_runner.c
+  src/subsim_ode_floater.c
 )
 add_library(subsim::ode ALIAS subsim_ode)
 target_include_directories(subsim_ode
@@ -32,9 +33,14 @@ if(SUBSIM_BUILD_TESTS)
   target_link_libraries(test_ode_contact PRIVATE subsim::ode subsim::io)
   add_test(NAME ode_contact COMMAND test_ode_contact)   # ice_surfacing.yaml, seabed_liftoff.yaml
   set_tests_properties(ode_contact PROPERTIES LABELS ode TIMEOUT 600)
+  add_executable(test_ode_floater tests/test_ode_floater.c)
+  target_include_directories(test_ode_floater PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+  target_link_libraries(test_ode_floater PRIVATE subsim::ode)
+  add_test(NAME ode_floater COMMAND test_ode_floater)
+  set_tests_properties(ode_floater PROPERTIES LABELS "ode;scene" TIMEOUT 600)
   # the adapter's public headers compile as C++ too
   file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/ode_headers_cxx.cpp.in
-       "#include \"subsim_ode.h\"\n#include \"subsim_ode_runner.h\"\nint main() { return 0; }\n")
+       "#include \"subsim_ode.h\"\n#include \"subsim_ode_runner.h\"\n#include \"subsim_ode_floater.h\"\nint main() { return 0; }\n")
   configure_file(${CMAKE_CURRENT_BINARY_DIR}/ode_headers_cxx.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/ode_headers_cxx.cpp COPYONLY)
   add_executable(test_ode_headers_cxx ${CMAKE_CURRENT_BINARY_DIR}/ode_headers_cxx.cpp)
   target_link_libraries(test_ode_headers_cxx PRIVATE subsim::ode)
