@@ -38,6 +38,7 @@
 #define SUBSIM_BULLET_H
 
 #include "subsim/adapter.h"
+#include "subsim/floater.h"
 #include "subsim/sim.h"
 
 #ifdef __cplusplus
@@ -193,6 +194,63 @@ typedef struct ssBulletStats {
     double model_time;                 /**< of which inside ss_model_derivs (the load path), s */
 } ssBulletStats;
 void ss_bullet_sub_stats(const ssBulletSub *sub, ssBulletStats *out);
+
+/* ---- more world-helper bodies (scenes) ------------------------------------------------------ */
+
+/** A sphere of `radius` (m) and `mass` (kg; 0 = static) at `pos` (engine world, m), under the
+ *  world's gravity. Returns its index among the helper's bodies (>= 0), or -1 on bad arguments. */
+int ss_bullet_world_add_sphere(ssBulletWorld *w, double radius, double mass, const double pos[3]);
+/** The btRigidBody* of a body added through the helper (NULL if the index is out of range); the
+ *  helper owns it. */
+void *ss_bullet_world_body(const ssBulletWorld *w, int index);
+
+/* ---- floaters: hydrostatics and drag for the USER's bodies (subsim/floater.h) --------------- */
+/* A floater gives a btRigidBody the user created (an ice floe, a buoy, debris) buoyancy at the
+ * centroid of its submerged volume cells and a simple drag, every internal substep, from the same
+ * pre-tick dispatcher as the submarines (one per world, created by the first sub or floater).
+ * Frames: the shape is given in the BODY frame Bullet uses for that body — its centre of mass and
+ * principal axes (getCenterOfMassTransform) — and the engine world is mapped to NED by
+ * subsim/adapter.h (ssWorldFrame); the floater definition's sea_z is the NED z the engine's sea
+ * level maps to. Per substep the dispatcher, for each floater: clears the body's force and torque
+ * accumulators and re-applies its gravity (btRigidBody::applyGravity: stepSimulation applies
+ * gravity once per call and the accumulators persist over the substeps, so without this the loads
+ * would pile up) BEFORE the user's pre-tick callback, so forces the user adds there survive (forces
+ * applied before stepSimulation do not: add them in ss_bullet_set_user_pretick's callback); after
+ * the subs it adds the floater's force at the COM (applyCentralForce) and its moment about the COM
+ * (applyTorque), and keeps the body awake while any part of it is wet.
+ * Ownership: the floater owns its ssFloater (cells), not the body; destroy the floater before the
+ * body and the world. Threads: like the world. Errors: the creation functions return them; an error
+ * inside a substep (a non-finite body) is kept (ss_bullet_floater_error) and the floater then stops
+ * applying loads. */
+
+/** A floater attached to one btRigidBody. */
+typedef struct ssBulletFloater ssBulletFloater;
+
+/** The floater shape of a btRigidBody* (void *) from its collision shape, in its body frame:
+ *  btBoxShape, btSphereShape, btCylinderShape(X/Z), btCapsuleShape(X/Z) (axis = the shape's up
+ *  axis), btBvhTriangleMeshShape (one subpart, float or double vertices, 16/32-bit indices, with
+ *  the local scaling; the mesh must be closed), or a btCompoundShape with exactly one such child
+ *  (its child transform becomes the shape's position and rotation). SS_ERR_UNSUPPORTED for other
+ *  shapes. For a mesh, def->vertices/triangles are allocated here: free them with
+ *  ss_bullet_floater_def_free after creating the floater. */
+ssStatus ss_bullet_floater_def_from_body(void *body, ssFloaterDef *def, ssError *err);
+/** Frees the mesh arrays of ss_bullet_floater_def_from_body (no-op for other shapes). */
+void ss_bullet_floater_def_free(ssFloaterDef *def);
+/** Attaches a floater to `body` (a btRigidBody* in `world`, a btDiscreteDynamicsWorld*; neither
+ *  owned). def is copied; frame NULL = z up, sea at 0. NULL and err on bad arguments. */
+ssBulletFloater *ss_bullet_floater_create(void *world, void *body, const ssFloaterDef *def,
+                                          const ssWorldFrame *frame, ssError *err);
+/** Detaches and frees the floater (the body stays). NULL is a no-op. */
+void ss_bullet_floater_destroy(ssBulletFloater *f);
+/** The loads applied in the last substep (NED; zeros before the first). */
+void ss_bullet_floater_last(const ssBulletFloater *f, ssFloaterLoads *out);
+/** The body's pose and velocity in NED (body frame = Bullet's COM frame). SS_ERR_INVALID if
+ *  the body holds non-finite values. */
+ssStatus ss_bullet_floater_pose(const ssBulletFloater *f, ssFloaterPose *out, ssError *err);
+/** The first error met inside a substep (SS_OK if none). */
+ssStatus ss_bullet_floater_error(const ssBulletFloater *f, ssError *err);
+/** The floater model (owned by the floater). */
+const ssFloater *ss_bullet_floater_model(const ssBulletFloater *f);
 
 #ifdef __cplusplus
 }
