@@ -46,7 +46,11 @@
  * step's acceleration by default, which keeps static contact loads right.
  *
  * Joints on the hull: ODE stores joint anchors relative to the body origin, which moves with the
- * COM; re-set their anchors after each prestep (not handled here).
+ * COM. Register ball joints attached to the hull with ss_ode_sub_attach_joint (anchor in hull
+ * coordinates, FRD from O): after every mass push that moves the COM the adapter sets the hull
+ * side's anchor back to that hull point and keeps the other body's anchor where it was in that
+ * body (dJointSetBallAnchor + dJointSetBallAnchor2), so the joint neither jumps nor forgets an
+ * existing error (engines.md). Other joint types are not re-anchored (SS_ERR_UNSUPPORTED).
  *
  * Lifetime: destroy the sub before the world, the space and the model. Several subs may share
  * one ssModel (it is immutable); each sub owns its mutable load-path memory (ssWork). A sub is
@@ -174,6 +178,25 @@ ssStatus ss_ode_sub_contact_surface(const ssOdeSub *sub, double dt, int n_contac
  *  each box (casing, sail). Writes at most max points; returns the number available. For
  *  measuring penetration against planes and boxes from the geometry. */
 int ss_ode_sub_shape_points(const ssOdeSub *sub, double (*out)[3], int max);
+
+/** Maximum joints ss_ode_sub_attach_joint keeps per hull. */
+#define SS_ODE_MAX_JOINTS 8
+
+/** Registers a ball joint (dJointTypeBall) attached to this sub's body (as body 1 or 2; the other
+ *  body may be 0 = the static world) at the hull point anchor_frd (FRD, from O, m), and sets its
+ *  anchor there now (both sides: dJointSetBallAnchor at that point's world position). After every
+ *  COM move the hull side is re-anchored to the same hull point (see "Joints on the hull"). The
+ *  joint stays the user's (not destroyed with the sub); registering it again updates its anchor.
+ *  SS_ERR_INVALID (NULL, not attached to the hull, non-finite anchor), SS_ERR_UNSUPPORTED (not a
+ *  ball joint), SS_ERR_NOMEM (more than SS_ODE_MAX_JOINTS). */
+ssStatus ss_ode_sub_attach_joint(ssOdeSub *sub, dJointID joint, const double anchor_frd[3],
+                                 ssError *err);
+/** Stops re-anchoring a joint (call before destroying it while the sub lives). Returns 1 if it
+ *  was registered, 0 if not. */
+int ss_ode_sub_detach_joint(ssOdeSub *sub, dJointID joint);
+/** World position (engine world, m) and velocity (m/s) of the hull point p_frd (FRD, from O);
+ *  pos or vel may be NULL. */
+void ss_ode_sub_hull_point(const ssOdeSub *sub, const double p_frd[3], double pos[3], double vel[3]);
 
 /** Forgets the previous-step acceleration (call after teleporting the body yourself). */
 void ss_ode_sub_reset_history(ssOdeSub *sub);

@@ -44,7 +44,13 @@ struct ssOdeSub {
     double nudot[6];
     double force_w[3], torque_w[3];
     ssOdeStats stats;
+    /* joints on the hull (scene block at the end): re-anchored after every COM move */
+    int n_joints;
+    dJointID joints[SS_ODE_MAX_JOINTS];
+    double joint_anchor_b[SS_ODE_MAX_JOINTS][3]; /* hull point, engine body axes, from O */
 };
+
+static void reanchor_joints(ssOdeSub *s);
 
 
 ssOdeDef ss_ode_default_def(void)
@@ -192,6 +198,7 @@ static ssStatus push_mass(ssOdeSub *s, const ssMassProps *mp, const double ma[6]
     s->split = sp;
     memcpy(s->inertia_b, Ib, sizeof Ib);
     memcpy(s->com_b, cb, sizeof cb);
+    if (dc[0] != 0.0 || dc[1] != 0.0 || dc[2] != 0.0) reanchor_joints(s);
     return SS_OK;
 }
 
@@ -709,4 +716,110 @@ void ss_ode_sub_stats(const ssOdeSub *s, ssOdeStats *o)
 double ss_ode_sub_spectral_radius(const ssOdeSub *s)
 {
     return s ? ss_added_mass_spectral_radius(&s->split) : (double)NAN;
+}
+
+/* ==== joints on the hull (subsim_ode.h "Joints on the hull") ================================= */
+
+/* hull point (engine body axes, from O) -> engine world, with the body origin at the COM */
+static void hull_point_world(const ssOdeSub *s, const double pb[3], double pw[3])
+{
+    double R[3][3];
+    body_rotation(s->body, R);
+    const dReal *p = dBodyGetPosition(s->body);
+    const double d[3] = {pb[0] - s->com_b[0], pb[1] - s->com_b[1], pb[2] - s->com_b[2]};
+    for (int i = 0; i < 3; i++) pw[i] = p[i] + R[i][0] * d[0] + R[i][1] * d[1] + R[i][2] * d[2];
+}
+
+/* Ball joints: set the hull side's anchor to the hull point again, keep the other side's anchor
+ * where it is in its own body (so an existing joint error is neither created nor forgiven).
+ * dJointSetBallAnchor takes a world point (both sides); dJointSetBallAnchor2 takes body 2's LOCAL
+ * coordinates (world coordinates when body 2 is the static world). */
+static void local_of(dBodyID b, const double pw[3], double pl[3])
+{
+    if (!b) {
+        memcpy(pl, pw, 3 * sizeof *pl);
+        return;
+    }
+    const dReal *p = dBodyGetPosition(b), *R = dBodyGetRotation(b);
+    const double d[3] = {pw[0] - p[0], pw[1] - p[1], pw[2] - p[2]};
+    for (int i = 0; i < 3; i++) pl[i] = R[0 * 4 + i] * d[0] + R[1 * 4 + i] * d[1] + R[2 * 4 + i] * d[2];
+}
+
+static void reanchor_one(ssOdeSub *s, int k)
+{
+    dJointID j = s->joints[k];
+    double pw[3], keep[3], l2[3];
+    hull_point_world(s, s->joint_anchor_b[k], pw);
+    dVector3 a;
+    if (dJointGetBody(j, 0) == s->body) {
+        dJointGetBallAnchor2(j, a);        /* body 2's anchor, world (body 2 has not moved) */
+        for (int i = 0; i < 3; i++) keep[i] = a[i];
+        local_of(dJointGetBody(j, 1), keep, l2);
+        dJointSetBallAnchor(j, pw[0], pw[1], pw[2]);
+    } else {
+        dJointGetBallAnchor(j, a);         /* body 1's anchor, world */
+        dJointSetBallAnchor(j, a[0], a[1], a[2]);
+        local_of(s->body, pw, l2);
+    }
+    dJointSetBallAnchor2(j, l2[0], l2[1], l2[2]);
+}
+
+static void reanchor_joints(ssOdeSub *s)
+{
+    for (int k = 0; k < s->n_joints; k++) reanchor_one(s, k);
+}
+
+ssStatus ss_ode_sub_attach_joint(ssOdeSub *s, dJointID joint, const double anchor_frd[3], ssError *err)
+{
+    if (!s || !joint || !anchor_frd)
+        return ss_error_set(err, SS_ERR_INVALID, !s ? "sub" : !joint ? "joint" : "anchor", "%s is NULL",
+                            !s ? "sub" : !joint ? "joint" : "anchor");
+    if (dJointGetType(joint) != dJointTypeBall)
+        return ss_error_set(err, SS_ERR_UNSUPPORTED, "joint", "joint type %d: only ball joints (dJointTypeBall) are "
+                            "re-anchored", (int)dJointGetType(joint));
+    if (dJointGetBody(joint, 0) != s->body && dJointGetBody(joint, 1) != s->body)
+        return ss_error_set(err, SS_ERR_INVALID, "joint", "the joint is not attached to this sub's hull body");
+    for (int i = 0; i < 3; i++)
+        if (!isfinite(anchor_frd[i]))
+            return ss_error_set(err, SS_ERR_INVALID, "anchor", "anchor[%d] = %g m: must be finite", i, anchor_frd[i]);
+    int k = 0;
+    while (k < s->n_joints && s->joints[k] != joint) k++;
+    if (k == SS_ODE_MAX_JOINTS)
+        return ss_error_set(err, SS_ERR_NOMEM, "joint", "at most %d joints per hull", SS_ODE_MAX_JOINTS);
+    s->joints[k] = joint;
+    ss_frame_vec_from_ned(&s->map, anchor_frd, s->joint_anchor_b[k]);
+    if (k == s->n_joints) s->n_joints++;
+    double pw[3];
+    hull_point_world(s, s->joint_anchor_b[k], pw);
+    dJointSetBallAnchor(joint, pw[0], pw[1], pw[2]);
+    return SS_OK;
+}
+
+int ss_ode_sub_detach_joint(ssOdeSub *s, dJointID joint)
+{
+    if (!s) return 0;
+    for (int k = 0; k < s->n_joints; k++)
+        if (s->joints[k] == joint) {
+            for (int m = k + 1; m < s->n_joints; m++) {
+                s->joints[m - 1] = s->joints[m];
+                memcpy(s->joint_anchor_b[m - 1], s->joint_anchor_b[m], sizeof s->joint_anchor_b[m]);
+            }
+            s->n_joints--;
+            return 1;
+        }
+    return 0;
+}
+
+void ss_ode_sub_hull_point(const ssOdeSub *s, const double p_frd[3], double pos[3], double vel[3])
+{
+    if (!s || !p_frd) return;
+    double pb[3], pw[3];
+    ss_frame_vec_from_ned(&s->map, p_frd, pb);
+    hull_point_world(s, pb, pw);
+    if (pos) memcpy(pos, pw, sizeof pw);
+    if (vel) {
+        dVector3 v;
+        dBodyGetPointVel(s->body, pw[0], pw[1], pw[2], v);
+        for (int i = 0; i < 3; i++) vel[i] = v[i];
+    }
 }

@@ -1,0 +1,176 @@
+/* Wider ODE scenes: two submarines 1 km apart in one world follow the same trajectories as alone;
+ * a ball joint on the hull keeps its hull point across COM moves (re-anchored) and the joint error
+ * stays bounded through a blow. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "ss_test.h"
+#include "subsim_ode.h"
+
+#define NSTEP 3000
+#define DT 1e-3
+
+static ssModel *model_or_die(const ssScenario *sc)
+{
+    ssError err = {0};
+    ssModel *m = ss_model_create(sc, &err);
+    if (!m) {
+        fprintf(stderr, "model: %s\n", err.message);
+        exit(1);
+    }
+    return m;
+}
+
+/* Runs n_subs subs (offsets north in m) in ONE world for NSTEP steps; traj[s][i][0..12]. */
+static void run_world(const ssModel *m, int n_subs, const double *north, double (*traj)[NSTEP][13])
+{
+    dWorldID w = dWorldCreate();
+    dWorldSetGravity(w, 0, 0, -9.81);
+    ssOdeSub *sub[2];
+    ssError e;
+    for (int k = 0; k < n_subs; k++) {
+        sub[k] = ss_ode_sub_create(w, 0, m, NULL, &e);
+        if (!sub[k]) { fprintf(stderr, "%s\n", e.message); exit(1); }
+        double x[SS_MAX_STATE];
+        ss_ode_sub_state(sub[k], x, &e);
+        x[0] += north[k];
+        ss_ode_sub_set_state(sub[k], x, &e);
+    }
+    for (int i = 0; i < NSTEP; i++) {
+        for (int k = 0; k < n_subs; k++) ss_ode_sub_prestep(sub[k], DT, &e);
+        dWorldStep(w, DT);
+        for (int k = 0; k < n_subs; k++) {
+            double x[SS_MAX_STATE];
+            ss_ode_sub_state(sub[k], x, &e);
+            memcpy(traj[k][i], x, sizeof traj[k][i]);
+        }
+    }
+    for (int k = 0; k < n_subs; k++) ss_ode_sub_destroy(sub[k]);
+    dWorldDestroy(w);
+}
+
+static void test_two_subs(void)
+{
+    ssScenario sc = ss_default_scenario();
+    ssModel *m = model_or_die(&sc);
+    static double alone_a[1][NSTEP][13], alone_b[1][NSTEP][13], both[2][NSTEP][13];
+    const double na[1] = {0.0}, nb[1] = {1000.0}, nab[2] = {0.0, 1000.0};
+    run_world(m, 1, na, alone_a);
+    run_world(m, 1, nb, alone_b);
+    run_world(m, 2, nab, both);
+    double da = 0.0, db = 0.0;
+    for (int i = 0; i < NSTEP; i++)
+        for (int j = 0; j < 13; j++) {
+            da = fmax(da, fabs(both[0][i][j] - alone_a[0][i][j]));
+            db = fmax(db, fabs(both[1][i][j] - alone_b[0][i][j]));
+        }
+    printf("ode two subs 1 km apart, %d steps: max |state - alone| sub A %.3g, sub B %.3g; "
+           "final depth %.6f m\n", NSTEP, da, db, both[0][NSTEP - 1][2]);
+    SS_CHECK_NEAR("sub A as alone (<= 1e-12)", 0.0, da, 1e-12);
+    SS_CHECK_NEAR("sub B as alone (<= 1e-12)", 0.0, db, 1e-12);
+    ss_model_destroy(m);
+}
+
+static double dist3(const double *a, const double *b)
+{
+    return sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) + (a[2] - b[2]) * (a[2] - b[2]));
+}
+
+static void test_joint(void)
+{
+    ssScenario sc = ss_default_scenario();
+    ssModel *m = model_or_die(&sc);
+    dWorldID w = dWorldCreate();
+    dWorldSetGravity(w, 0, 0, 0);
+    ssError e;
+    ssOdeSub *sub = ss_ode_sub_create(w, 0, m, NULL, &e);
+    if (!sub) { fprintf(stderr, "%s\n", e.message); exit(1); }
+    /* a 2 kg ball 0.8 m above the sail top, on a ball joint at the sail top */
+    const double anchor[3] = {0.35, 0.0, -0.55};
+    double pa[3];
+    ss_ode_sub_hull_point(sub, anchor, pa, NULL);
+    dBodyID ball = dBodyCreate(w);
+    dMass bm;
+    dMassSetSphereTotal(&bm, 2.0, 0.05);
+    dBodySetMass(ball, &bm);
+    dBodySetPosition(ball, pa[0], pa[1], pa[2] + 0.8);
+    dJointID j = dJointCreateBall(w, 0);
+    dJointAttach(j, ss_ode_sub_body(sub), ball);
+    SS_CHECK("ball joint registered", ss_ode_sub_attach_joint(sub, j, anchor, &e) == SS_OK);
+    dJointID hj = dJointCreateHinge(w, 0);
+    dJointAttach(hj, ss_ode_sub_body(sub), 0);
+    SS_CHECK("hinge refused", ss_ode_sub_attach_joint(sub, hj, anchor, &e) == SS_ERR_UNSUPPORTED);
+    dJointDestroy(hj);
+
+    /* a large COM move through the adapter's push path: 0.25 m aft and 0.1 m down */
+    ssLoads L;
+    ss_ode_sub_loads(sub, &L, &e);
+    ssMassProps mp = L.mass;
+    double before[3], a1[3], a2[3], after[3], a2_before[3];
+    ss_ode_sub_hull_point(sub, anchor, before, NULL);
+    dVector3 v;
+    dJointGetBallAnchor2(j, v);
+    for (int i = 0; i < 3; i++) a2_before[i] = v[i];
+    mp.com[0] -= 0.25;
+    mp.com[2] += 0.1;
+    SS_CHECK("mass push", ss_ode_sub_set_mass(sub, &mp, SS_CONST_M6(L.ma), &e) == SS_OK);
+    ss_ode_sub_hull_point(sub, anchor, after, NULL);
+    dJointGetBallAnchor(j, v);
+    for (int i = 0; i < 3; i++) a1[i] = v[i];
+    dJointGetBallAnchor2(j, v);
+    for (int i = 0; i < 3; i++) a2[i] = v[i];
+    printf("ode joint after a 0.27 m COM move: hull point moved %.3g m, anchor on the hull vs hull "
+           "point %.3g m, ball-side anchor moved %.3g m\n", dist3(before, after), dist3(a1, after), dist3(a2, a2_before));
+    SS_CHECK_NEAR("hull point does not move", 0.0, dist3(before, after), 1e-9);
+    SS_CHECK_NEAR("joint anchor stays on the hull point", 0.0, dist3(a1, after), 1e-9);
+    SS_CHECK_NEAR("other side's anchor untouched", 0.0, dist3(a2, a2_before), 1e-12);
+
+    /* control: without the registration the anchor would be off by the COM move */
+    SS_CHECK("detach", ss_ode_sub_detach_joint(sub, j) == 1);
+    mp.com[0] += 0.25;
+    ss_ode_sub_set_mass(sub, &mp, SS_CONST_M6(L.ma), &e);
+    ss_ode_sub_hull_point(sub, anchor, after, NULL);
+    dJointGetBallAnchor(j, v);
+    for (int i = 0; i < 3; i++) a1[i] = v[i];
+    printf("ode joint NOT registered, 0.25 m COM move: anchor off the hull point by %.3g m\n", dist3(a1, after));
+    SS_CHECK("unregistered joint drifts by the COM move", fabs(dist3(a1, after) - 0.25) < 1e-9);
+    ss_ode_sub_attach_joint(sub, j, anchor, &e);
+
+    /* the blow: the COM moves every step; the anchor stays on the hull point and the joint holds */
+    double max_anchor = 0.0, max_err = 0.0;
+    for (int i = 0; i < 6000; i++) {
+        ss_ode_sub_prestep(sub, DT, &e);
+        ss_ode_sub_hull_point(sub, anchor, after, NULL);
+        dJointGetBallAnchor(j, v);
+        for (int k = 0; k < 3; k++) a1[k] = v[k];
+        max_anchor = fmax(max_anchor, dist3(a1, after));
+        dWorldStep(w, DT);
+        dJointGetBallAnchor(j, v);
+        for (int k = 0; k < 3; k++) a1[k] = v[k];
+        dJointGetBallAnchor2(j, v);
+        for (int k = 0; k < 3; k++) a2[k] = v[k];
+        max_err = fmax(max_err, dist3(a1, a2));
+    }
+    ssOdeStats st;
+    ss_ode_sub_stats(sub, &st);
+    printf("ode joint over a 6 s blow (largest COM step %.3g m): anchor vs hull point max %.3g m, "
+           "joint error max %.3g m\n", st.com_shift_max, max_anchor, max_err);
+    SS_CHECK_NEAR("anchor on the hull point after every push", 0.0, max_anchor, 1e-9);
+    SS_CHECK_NEAR("joint error bounded (< 1 mm)", 0.0, max_err, 1e-3);
+    dJointDestroy(j);
+    ss_ode_sub_destroy(sub);
+    dBodyDestroy(ball);
+    dWorldDestroy(w);
+    ss_model_destroy(m);
+}
+
+int main(void)
+{
+    dInitODE2(0);
+    test_two_subs();
+    test_joint();
+    dCloseODE();
+    return ss_test_finish("ode_scene");
+}
