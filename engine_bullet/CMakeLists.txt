@@ -35,6 +35,11 @@ if(SUBSIM_BUILD_TESTS)
   target_link_libraries(test_bullet_floater PRIVATE subsim::bullet)
   add_test(NAME bullet_floater COMMAND test_bullet_floater)
   set_tests_properties(bullet_floater PROPERTIES LABELS "bullet;scene" TIMEOUT 600)
+  add_executable(test_bullet_scene tests/test_bullet_scene.c)
+  target_include_directories(test_bullet_scene PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+  target_link_libraries(test_bullet_scene PRIVATE subsim::bullet)
+  add_test(NAME bullet_scene COMMAND test_bullet_scene)   # two subs in one world; joints on the hull
+  set_tests_properties(bullet_scene PROPERTIES LABELS "bullet;scene" TIMEOUT 600)
   # the public headers compile as C (no C++ type leaks out)
   file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/bullet_headers_c.c.in
        "#include \"subsim_bullet.h\"\n#include \"subsim_bullet_runner.h\"\nint main(void) { return ss_bullet_default_def().convex_sides == 24 ? 0 : 1; }\n")

@@ -204,6 +204,39 @@ int ss_bullet_world_add_sphere(ssBulletWorld *w, double radius, double mass, con
  *  helper owns it. */
 void *ss_bullet_world_body(const ssBulletWorld *w, int index);
 
+/* ---- joints on the hull --------------------------------------------------------------------- */
+/* Bullet keeps a constraint's pivot in each body's frame, and the hull's body frame is its COM and
+ * principal axes, which move at every mass push. Register a btPoint2PointConstraint acting on the
+ * hull with its anchor in hull coordinates (FRD, from O): after every mass push the adapter sets
+ * the hull side's pivot back to T_HB^-1 (the hull point), so the joint stays on the same hull point
+ * in the world (engines.md). */
+
+/** Registers `constraint` (a btPoint2PointConstraint*, the hull's body as A or B) with its hull
+ *  anchor anchor_frd (FRD, from O, m); sets the hull's pivot there now and the other body's pivot
+ *  on the same world point (assembled). The constraint stays the user's. SS_ERR_INVALID (NULL,
+ *  not on this hull, non-finite), SS_ERR_UNSUPPORTED (another constraint type). */
+ssStatus ss_bullet_sub_attach_constraint(ssBulletSub *sub, void *constraint,
+                                         const double anchor_frd[3], ssError *err);
+/** Stops re-anchoring (call before deleting the constraint while the sub lives). 1 if it was
+ *  registered, 0 if not. */
+int ss_bullet_sub_detach_constraint(ssBulletSub *sub, void *constraint);
+/** World-helper ball joint (btPoint2PointConstraint) between two dynamic bodies (btRigidBody*)
+ *  at the world point `pivot` (engine world, m), with joint feedback; the helper owns it (freed
+ *  by ss_bullet_world_destroy). Returns its index (>= 0) or -1 on bad arguments. */
+int ss_bullet_world_add_ball_joint(ssBulletWorld *w, void *body_a, void *body_b,
+                                   const double pivot[3]);
+/** Removes a helper joint from the world and frees it (its index is not reused). Remove the joints
+ *  on a body before destroying that body (a sub: before ss_bullet_sub_destroy, after
+ *  ss_bullet_sub_detach_constraint). 0, or -1 if out of range or already removed. */
+int ss_bullet_world_remove_joint(ssBulletWorld *w, int index);
+/** The btPoint2PointConstraint* of a helper joint (NULL if out of range or removed). */
+void *ss_bullet_world_joint(const ssBulletWorld *w, int index);
+/** A helper joint's two pivots in the engine world (m; their distance is the joint error) and
+ *  the constraint force on body A in the last substep (engine world, N). Any pointer may be
+ *  NULL. 0, or -1 if out of range. */
+int ss_bullet_world_joint_state(const ssBulletWorld *w, int index, double pa[3], double pb[3],
+                                double force_a[3]);
+
 /* ---- floaters: hydrostatics and drag for the USER's bodies (subsim/floater.h) --------------- */
 /* A floater gives a btRigidBody the user created (an ice floe, a buoy, debris) buoyancy at the
  * centroid of its submerged volume cells and a simple drag, every internal substep, from the same

@@ -13,6 +13,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <new>
+#include <utility>
 #include <vector>
 
 static_assert(sizeof(btScalar) == sizeof(double), "subsim's Bullet adapter needs Bullet built with BT_USE_DOUBLE_PRECISION (bullet-float64)");
@@ -86,7 +87,11 @@ struct ssBulletSub {
     ssBulletStats stats;
     ssStatus err_status;
     ssError err;
+    /* constraints on the hull (scene block at the end): re-pivoted after every mass push */
+    std::vector<std::pair<btTypedConstraint *, btVector3>> joints; /* pivot: engine hull axes, from O */
 };
+
+static void reanchor_constraints(ssBulletSub *s);
 
 
 /* ---- world helper ------------------------------------------------------------------------- */
@@ -100,6 +105,8 @@ struct ssBulletWorld {
     std::vector<btCollisionShape *> shapes;
     std::vector<btRigidBody *> statics;            /* every body added through the helper */
     std::vector<btMotionState *> motion_states;
+    std::vector<btTypedConstraint *> joints;       /* ss_bullet_world_add_ball_joint (scene block) */
+    std::vector<btJointFeedback *> feedback;
 };
 
 extern "C" ssBulletWorld *ss_bullet_world_create(const double gravity[3], ssError *err)
@@ -121,6 +128,12 @@ extern "C" ssBulletWorld *ss_bullet_world_create(const double gravity[3], ssErro
 extern "C" void ss_bullet_world_destroy(ssBulletWorld *w)
 {
     if (!w) return;
+    for (size_t i = 0; i < w->joints.size(); i++) {
+        if (!w->joints[i]) continue; /* removed */
+        w->world->removeConstraint(w->joints[i]);
+        delete w->joints[i];
+        delete w->feedback[i];
+    }
     for (btRigidBody *b : w->statics) {
         w->world->removeRigidBody(b);
         delete b;
@@ -371,6 +384,7 @@ static ssStatus push_mass(ssBulletSub *s, const ssMassProps *mp, const double ma
     std::memcpy(s->inertia_b, Ib, sizeof Ib);
     put3(dg, s->diag);
     s->mass_set = 1;
+    reanchor_constraints(s);
     return SS_OK;
 }
 
@@ -1145,3 +1159,107 @@ extern "C" ssStatus ss_bullet_floater_error(const ssBulletFloater *f, ssError *e
 }
 
 extern "C" const ssFloater *ss_bullet_floater_model(const ssBulletFloater *f) { return f ? f->model : nullptr; }
+
+/* ---- constraints on the hull (subsim_bullet.h "Joints on the hull") ------------------------- */
+
+/* Bullet keeps a constraint's pivots in each body's COM/principal frame, which push_mass moves:
+ * put the hull side's pivot back on its hull point, T_HB^-1 p = Q^T (p - c). */
+static void reanchor_constraints(ssBulletSub *s)
+{
+    const btTransform tbh = t_hb(s).inverse();
+    for (auto &jp : s->joints) {
+        btPoint2PointConstraint *c = static_cast<btPoint2PointConstraint *>(jp.first);
+        const btVector3 pb = tbh * jp.second;
+        if (&c->getRigidBodyA() == s->body) c->setPivotA(pb);
+        else c->setPivotB(pb);
+    }
+}
+
+extern "C" ssStatus ss_bullet_sub_attach_constraint(ssBulletSub *s, void *constraint, const double anchor_frd[3], ssError *err)
+{
+    if (!s || !constraint || !anchor_frd)
+        return ss_error_set(err, SS_ERR_INVALID, !s ? "sub" : !constraint ? "constraint" : "anchor", "%s is NULL",
+                            !s ? "sub" : !constraint ? "constraint" : "anchor");
+    btTypedConstraint *c = static_cast<btTypedConstraint *>(constraint);
+    if (c->getConstraintType() != POINT2POINT_CONSTRAINT_TYPE)
+        return ss_error_set(err, SS_ERR_UNSUPPORTED, "constraint", "constraint type %d: only btPoint2PointConstraint is "
+                            "re-anchored", (int)c->getConstraintType());
+    if (&c->getRigidBodyA() != s->body && &c->getRigidBodyB() != s->body)
+        return ss_error_set(err, SS_ERR_INVALID, "constraint", "the constraint does not act on this sub's hull body");
+    for (int i = 0; i < 3; i++)
+        if (!std::isfinite(anchor_frd[i]))
+            return ss_error_set(err, SS_ERR_INVALID, "anchor", "anchor[%d] = %g m: must be finite", i, anchor_frd[i]);
+    double ph[3];
+    ss_frame_vec_from_ned(&s->map, anchor_frd, ph); /* FRD -> engine hull axes */
+    size_t k = 0;
+    while (k < s->joints.size() && s->joints[k].first != c) k++;
+    if (k == s->joints.size()) s->joints.emplace_back(c, v3(ph));
+    else s->joints[k].second = v3(ph);
+    /* the hull side now; the other side is put on the same world point (assembled here) */
+    btPoint2PointConstraint *p = static_cast<btPoint2PointConstraint *>(c);
+    const btVector3 pw = hull_pose(s) * v3(ph);
+    const int hull_is_a = &c->getRigidBodyA() == s->body;
+    btRigidBody &other = hull_is_a ? c->getRigidBodyB() : c->getRigidBodyA();
+    const btVector3 po = other.getCenterOfMassTransform().inverse() * pw;
+    if (hull_is_a) p->setPivotB(po);
+    else p->setPivotA(po);
+    reanchor_constraints(s);
+    return SS_OK;
+}
+
+extern "C" int ss_bullet_sub_detach_constraint(ssBulletSub *s, void *constraint)
+{
+    if (!s) return 0;
+    for (size_t k = 0; k < s->joints.size(); k++)
+        if (s->joints[k].first == constraint) {
+            s->joints.erase(s->joints.begin() + static_cast<long>(k));
+            return 1;
+        }
+    return 0;
+}
+
+extern "C" int ss_bullet_world_add_ball_joint(ssBulletWorld *w, void *body_a, void *body_b, const double pivot[3])
+{
+    if (!w || !body_a || !body_b || !pivot || body_a == body_b) return -1;
+    for (int i = 0; i < 3; i++)
+        if (!std::isfinite(pivot[i])) return -1;
+    btRigidBody *a = static_cast<btRigidBody *>(body_a), *b = static_cast<btRigidBody *>(body_b);
+    const btVector3 pw = v3(pivot);
+    btPoint2PointConstraint *c = new btPoint2PointConstraint(*a, *b, a->getCenterOfMassTransform().inverse() * pw,
+                                                             b->getCenterOfMassTransform().inverse() * pw);
+    btJointFeedback *fb = new btJointFeedback();
+    c->setJointFeedback(fb);
+    c->enableFeedback(true);
+    w->world->addConstraint(c, true);
+    w->joints.push_back(c);
+    w->feedback.push_back(fb);
+    return static_cast<int>(w->joints.size()) - 1;
+}
+
+extern "C" int ss_bullet_world_remove_joint(ssBulletWorld *w, int index)
+{
+    if (!w || index < 0 || index >= static_cast<int>(w->joints.size()) || !w->joints[static_cast<size_t>(index)]) return -1;
+    const size_t i = static_cast<size_t>(index);
+    w->world->removeConstraint(w->joints[i]);
+    delete w->joints[i];
+    delete w->feedback[i];
+    w->joints[i] = nullptr;
+    w->feedback[i] = nullptr;
+    return 0;
+}
+
+extern "C" void *ss_bullet_world_joint(const ssBulletWorld *w, int index)
+{
+    if (!w || index < 0 || index >= static_cast<int>(w->joints.size())) return nullptr;
+    return static_cast<void *>(w->joints[static_cast<size_t>(index)]);
+}
+
+extern "C" int ss_bullet_world_joint_state(const ssBulletWorld *w, int index, double pa[3], double pb[3], double force_a[3])
+{
+    if (!w || index < 0 || index >= static_cast<int>(w->joints.size()) || !w->joints[static_cast<size_t>(index)]) return -1;
+    const btPoint2PointConstraint *c = static_cast<const btPoint2PointConstraint *>(w->joints[static_cast<size_t>(index)]);
+    if (pa) put3(c->getRigidBodyA().getCenterOfMassTransform() * c->getPivotInA(), pa);
+    if (pb) put3(c->getRigidBodyB().getCenterOfMassTransform() * c->getPivotInB(), pb);
+    if (force_a) put3(w->feedback[static_cast<size_t>(index)]->m_appliedForceBodyA, force_a);
+    return 0;
+}

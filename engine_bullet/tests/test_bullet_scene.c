@@ -1,0 +1,159 @@
+/* Wider Bullet scenes: two submarines 1 km apart in one world (one shared pre-tick dispatcher)
+ * follow the same trajectories as alone; a ball joint (btPoint2PointConstraint) on the hull keeps
+ * its hull point across COM moves (re-pivoted) and the joint error stays bounded through a blow. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "ss_test.h"
+#include "subsim_bullet.h"
+
+#define NSTEP 3000
+#define DT 1e-3
+
+static ssModel *model_or_die(const ssScenario *sc)
+{
+    ssError err = {0};
+    ssModel *m = ss_model_create(sc, &err);
+    if (!m) {
+        fprintf(stderr, "model: %s\n", err.message);
+        exit(1);
+    }
+    return m;
+}
+
+static void run_world(const ssModel *m, int n_subs, const double *north, double (*traj)[NSTEP][13])
+{
+    const double g[3] = {0, 0, -9.81};
+    ssError e;
+    ssBulletWorld *w = ss_bullet_world_create(g, &e);
+    ssBulletSub *sub[2];
+    for (int k = 0; k < n_subs; k++) {
+        sub[k] = ss_bullet_sub_create(ss_bullet_world_handle(w), m, NULL, &e);
+        if (!sub[k]) { fprintf(stderr, "%s\n", e.message); exit(1); }
+        double x[SS_MAX_STATE];
+        ss_bullet_sub_state(sub[k], x, &e);
+        x[0] += north[k];
+        ss_bullet_sub_set_state(sub[k], x, &e);
+    }
+    for (int i = 0; i < NSTEP; i++) {
+        ss_bullet_world_step(w, DT, 1, DT);
+        for (int k = 0; k < n_subs; k++) {
+            double x[SS_MAX_STATE];
+            ss_bullet_sub_state(sub[k], x, &e);
+            memcpy(traj[k][i], x, sizeof traj[k][i]);
+        }
+    }
+    for (int k = 0; k < n_subs; k++) ss_bullet_sub_destroy(sub[k]);
+    ss_bullet_world_destroy(w);
+}
+
+static void test_two_subs(void)
+{
+    ssScenario sc = ss_default_scenario();
+    ssModel *m = model_or_die(&sc);
+    static double alone_a[1][NSTEP][13], alone_b[1][NSTEP][13], both[2][NSTEP][13];
+    const double na[1] = {0.0}, nb[1] = {1000.0}, nab[2] = {0.0, 1000.0};
+    run_world(m, 1, na, alone_a);
+    run_world(m, 1, nb, alone_b);
+    run_world(m, 2, nab, both);
+    double da = 0.0, db = 0.0;
+    for (int i = 0; i < NSTEP; i++)
+        for (int j = 0; j < 13; j++) {
+            da = fmax(da, fabs(both[0][i][j] - alone_a[0][i][j]));
+            db = fmax(db, fabs(both[1][i][j] - alone_b[0][i][j]));
+        }
+    printf("bullet two subs 1 km apart, %d steps: max |state - alone| sub A %.3g, sub B %.3g; "
+           "final depth %.6f m\n", NSTEP, da, db, both[0][NSTEP - 1][2]);
+    SS_CHECK_NEAR("sub A as alone (<= 1e-12)", 0.0, da, 1e-12);
+    SS_CHECK_NEAR("sub B as alone (<= 1e-12)", 0.0, db, 1e-12);
+    ss_model_destroy(m);
+}
+
+static double dist3(const double *a, const double *b)
+{
+    return sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) + (a[2] - b[2]) * (a[2] - b[2]));
+}
+
+/* FRD -> the default z-up engine hull axes (x forward, y port, z up) */
+static void frd_to_eng(const double f[3], double e[3])
+{
+    e[0] = f[0];
+    e[1] = -f[1];
+    e[2] = -f[2];
+}
+
+static void test_joint(void)
+{
+    ssScenario sc = ss_default_scenario();
+    ssModel *m = model_or_die(&sc);
+    const double g0[3] = {0, 0, 0};
+    ssError e;
+    ssBulletWorld *w = ss_bullet_world_create(g0, &e);
+    ssBulletSub *sub = ss_bullet_sub_create(ss_bullet_world_handle(w), m, NULL, &e);
+    if (!sub) { fprintf(stderr, "%s\n", e.message); exit(1); }
+    const double anchor[3] = {0.35, 0.0, -0.55};
+    double ae[3], pa[3], pv[3];
+    frd_to_eng(anchor, ae);
+    ss_bullet_sub_hull_point(sub, ae, pa, pv);
+    const double bpos[3] = {pa[0], pa[1], pa[2] + 0.8};
+    int ib = ss_bullet_world_add_sphere(w, 0.05, 2.0, bpos);
+    int ij = ss_bullet_world_add_ball_joint(w, ss_bullet_sub_body(sub), ss_bullet_world_body(w, ib), pa);
+    SS_CHECK("joint created", ij >= 0);
+    void *c = ss_bullet_world_joint(w, ij);
+    SS_CHECK("constraint registered", ss_bullet_sub_attach_constraint(sub, c, anchor, &e) == SS_OK);
+
+    ssLoads L;
+    ss_bullet_sub_loads(sub, &L, &e);
+    ssMassProps mp = L.mass;
+    double before[3], after[3], j1[3], j2[3], j2_before[3];
+    ss_bullet_sub_hull_point(sub, ae, before, pv);
+    ss_bullet_world_joint_state(w, ij, NULL, j2_before, NULL);
+    mp.com[0] -= 0.25;
+    mp.com[2] += 0.1;
+    SS_CHECK("mass push", ss_bullet_sub_set_mass(sub, &mp, SS_CONST_M6(L.ma), &e) == SS_OK);
+    ss_bullet_sub_hull_point(sub, ae, after, pv);
+    ss_bullet_world_joint_state(w, ij, j1, j2, NULL);
+    printf("bullet joint after a 0.27 m COM move: hull point moved %.3g m, pivot on the hull vs hull "
+           "point %.3g m, ball-side pivot moved %.3g m\n", dist3(before, after), dist3(j1, after), dist3(j2, j2_before));
+    SS_CHECK_NEAR("hull point does not move", 0.0, dist3(before, after), 1e-9);
+    SS_CHECK_NEAR("joint pivot stays on the hull point", 0.0, dist3(j1, after), 1e-9);
+    SS_CHECK_NEAR("other side's pivot untouched", 0.0, dist3(j2, j2_before), 1e-12);
+
+    SS_CHECK("detach", ss_bullet_sub_detach_constraint(sub, c) == 1);
+    mp.com[0] += 0.25;
+    ss_bullet_sub_set_mass(sub, &mp, SS_CONST_M6(L.ma), &e);
+    ss_bullet_sub_hull_point(sub, ae, after, pv);
+    ss_bullet_world_joint_state(w, ij, j1, NULL, NULL);
+    printf("bullet joint NOT registered, 0.25 m COM move: pivot off the hull point by %.3g m\n", dist3(j1, after));
+    SS_CHECK("unregistered constraint drifts (COM move and principal-axes turn)", dist3(j1, after) > 0.1);
+    ss_bullet_sub_attach_constraint(sub, c, anchor, &e);
+
+    double max_anchor = 0.0, max_err = 0.0;
+    for (int i = 0; i < 6000; i++) {
+        ss_bullet_world_step(w, DT, 1, DT);
+        ss_bullet_sub_hull_point(sub, ae, after, pv);
+        ss_bullet_world_joint_state(w, ij, j1, j2, NULL);
+        max_anchor = fmax(max_anchor, dist3(j1, after));
+        max_err = fmax(max_err, dist3(j1, j2));
+    }
+    ssBulletStats st;
+    ss_bullet_sub_stats(sub, &st);
+    printf("bullet joint over a 6 s blow (largest COM step %.3g m): pivot vs hull point max %.3g m, "
+           "joint error max %.3g m\n", st.com_shift_max, max_anchor, max_err);
+    SS_CHECK_NEAR("pivot on the hull point after every step", 0.0, max_anchor, 1e-9);
+    SS_CHECK_NEAR("joint error bounded (< 1 mm)", 0.0, max_err, 1e-3);
+    ss_bullet_sub_detach_constraint(sub, c);
+    SS_CHECK("joint removed", ss_bullet_world_remove_joint(w, ij) == 0);
+    ss_bullet_sub_destroy(sub);
+    ss_bullet_world_destroy(w);
+    ss_model_destroy(m);
+}
+
+int main(void)
+{
+    test_two_subs();
+    test_joint();
+    return ss_test_finish("bullet_scene");
+}
