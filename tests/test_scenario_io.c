@@ -627,7 +627,7 @@ static void test_docs(const char *docs_path)
         {"m/s^2", "_mps2"}, {"Pa", "_pa"}, {"K", "_k"}, {"m^2", "_m2"}, {"m^3", "_m3"},
         {"N", "_n"}, {"deg", "_deg"}, {"deg/s", "_degps"}, {"m^2/s", "_m2ps"},
         {"kg m^2", "_kgm2"}, {"J/(kg K)", "_j_per_kgk"}, {"N/(m/s)", "_n_per_mps"},
-        {"N/m", "_n_per_m"}, {"1/rad", "_per_rad"}};
+        {"N/m", "_n_per_m"}, {"1/rad", "_per_rad"}, {"1/s", "_per_s"}};
     int rows = 0;
     for (char *line = strtok(gen, "\n"); line; line = strtok(NULL, "\n")) {
         char key[160], type[40], unit[40];

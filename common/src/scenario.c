@@ -110,6 +110,24 @@ ssScenario ss_default_scenario(void)
     s.obstacles.ice.x_max = s.obstacles.ice.y_max = 50.0;
     s.obstacles.seabed.enabled = 0;
     s.obstacles.seabed.depth = 20.0;
+    /* scene bodies: none (the values below are the defaults once enabled) */
+    s.scene.floes.count = 0;
+    s.scene.floes.size[0] = s.scene.floes.size[1] = 1.2;
+    s.scene.floes.size[2] = 0.3;
+    s.scene.floes.density = 917.0;
+    s.scene.floes.spacing[1] = 2.0;
+    s.scene.floes.afloat = 1;
+    s.scene.floes.grid = 16;
+    s.scene.floes.drag_cd = 1.0;
+    s.scene.floes.linear_damping = 0.5;
+    s.scene.floes.angular_damping = 0.5;
+    s.scene.buoy.enabled = 0;
+    s.scene.buoy.radius = 0.15;
+    s.scene.buoy.mass = 5.0;
+    s.scene.buoy.hull_point[0] = 0.2;
+    s.scene.buoy.hull_point[2] = -0.55;
+    s.scene.buoy.tether_length = 1.5;
+    s.scene.buoy.grid = 16;
     return s;
 }
 
@@ -143,6 +161,53 @@ static void tank_corners(const ssTankPlacement *t, double c[8][3])
 #define CHECK_POS(field, v) do { if (!(isfinite(v) && (v) > 0.0)) return fail(err, field, "expected a positive finite number, got %g", v); } while (0)
 #define CHECK_NONNEG(field, v) do { if (!(isfinite(v) && (v) >= 0.0)) return fail(err, field, "expected a finite number >= 0, got %g", v); } while (0)
 #define CHECK_FINITE(field, v) do { if (!isfinite(v)) return fail(err, field, "expected a finite number, got %g", v); } while (0)
+
+/* Scene bodies (floes, buoy): ranges, floating floes that do not overlap. */
+static ssStatus validate_scene(const ssScenario *sc, ssError *err)
+{
+    const ssFloesDef *f = &sc->scene.floes;
+    if (f->count < 0 || f->count > SS_MAX_FLOES)
+        return fail(err, "bodies.floes.count", "expected 0 to 64 floes (SS_MAX_FLOES), got %g", (double)f->count);
+    if (f->count > 0) {
+        CHECK_POS("bodies.floes.size_m", f->size[0]);
+        CHECK_POS("bodies.floes.size_m", f->size[1]);
+        CHECK_POS("bodies.floes.size_m", f->size[2]);
+        CHECK_POS("bodies.floes.density_kgm3", f->density);
+        if (!(f->density < sc->env.water_density))
+            return ss_error_set(err, SS_ERR_INVALID, "bodies.floes.density_kgm3", "bodies.floes.density_kgm3: a floe of "
+                                "density %g kg/m^3 does not float in water of %g kg/m^3", f->density, sc->env.water_density);
+        for (int i = 0; i < 3; i++) {
+            CHECK_FINITE("bodies.floes.first_position_m", f->first[i]);
+            CHECK_FINITE("bodies.floes.spacing_m", f->spacing[i]);
+        }
+        if (f->count > 1) { /* consecutive floes overlap when the offset is inside the box on every axis */
+            int apart = 0;
+            for (int i = 0; i < (f->afloat ? 2 : 3); i++) apart |= fabs(f->spacing[i]) >= f->size[i];
+            if (!apart)
+                return ss_error_set(err, SS_ERR_INVALID, "bodies.floes.spacing_m", "bodies.floes.spacing_m: floes of %g x %g x %g "
+                                    "m spaced [%g, %g, %g] m overlap: the spacing must reach at least one edge length "
+                                    "along some axis", f->size[0], f->size[1], f->size[2], f->spacing[0], f->spacing[1],
+                                    f->spacing[2]);
+        }
+        if (f->grid < 1 || f->grid > 256)
+            return fail(err, "bodies.floes.grid", "expected 1 to 256 cells per axis, got %g", (double)f->grid);
+        CHECK_NONNEG("bodies.floes.drag_cd", f->drag_cd);
+        CHECK_NONNEG("bodies.floes.linear_damping_per_s", f->linear_damping);
+        CHECK_NONNEG("bodies.floes.angular_damping_per_s", f->angular_damping);
+    }
+    const ssBuoyDef *b = &sc->scene.buoy;
+    if (b->enabled) {
+        CHECK_POS("bodies.buoy.radius_m", b->radius);
+        CHECK_POS("bodies.buoy.mass_kg", b->mass);
+        for (int i = 0; i < 3; i++) CHECK_FINITE("bodies.buoy.hull_point_m", b->hull_point[i]);
+        CHECK_POS("bodies.buoy.tether_length_m", b->tether_length);
+        if (!(b->tether_length > b->radius))
+            return fail(err, "bodies.buoy.tether_length_m", "the tether (%g m) must be longer than the buoy's radius", b->tether_length);
+        if (b->grid < 1 || b->grid > 256)
+            return fail(err, "bodies.buoy.grid", "expected 1 to 256 cells per axis, got %g", (double)b->grid);
+    }
+    return SS_OK;
+}
 
 ssStatus ss_scenario_validate(const ssScenario *sc, ssError *err)
 {
@@ -299,5 +364,5 @@ ssStatus ss_scenario_validate(const ssScenario *sc, ssError *err)
         if (ice->enabled && !(sb->depth > ice->underside_depth))
             return fail(err, "obstacles.seabed.depth_m", "the seabed (%g m) must be deeper than the ice underside", sb->depth);
     }
-    return SS_OK;
+    return validate_scene(sc, err);
 }

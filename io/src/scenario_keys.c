@@ -367,6 +367,37 @@ const SsioKey ssio_keys[] = {
     BOOL("obstacles.seabed.enabled", OS(obstacles.seabed.enabled), 0, "a flat horizontal seabed"),
     NUM("obstacles.seabed.depth_m", "m", OS(obstacles.seabed.depth), 0, 1e4, LO,
         "depth of the seabed below the calm sea surface (deeper than the ice)"),
+
+    /* ---- scene bodies (engines only, not --engine ref): floes, a tethered buoy ---- */
+    INT("bodies.floes.count", OS(scene.floes.count), 0, SS_MAX_FLOES, 0,
+        "number of box ice floes in a row (0 = none)"),
+    VEC("bodies.floes.size_m", "m", OS(scene.floes.size), 0, 1000, LO,
+        "edge lengths of each floe [north, east, down]"),
+    NUM("bodies.floes.density_kgm3", "kg/m^3", OS(scene.floes.density), 0, 2000, LO,
+        "ice density (below the water's: floes float)"),
+    VEC("bodies.floes.first_position_m", "m", OS(scene.floes.first), -1e6, 1e6, 0,
+        "centre of floe 0, world NED (z ignored when afloat)"),
+    VEC("bodies.floes.spacing_m", "m", OS(scene.floes.spacing), -1e4, 1e4, 0,
+        "offset from each floe to the next, world NED; floes must not overlap"),
+    BOOL("bodies.floes.afloat", OS(scene.floes.afloat), 0,
+         "start each floe level at rest at its analytic draft rho_ice/rho_water x height"),
+    INT("bodies.floes.grid", OS(scene.floes.grid), 1, 256, 0,
+        "volume cells per axis of each floe (buoyancy, centroid)"),
+    NUM("bodies.floes.drag_cd", "-", OS(scene.floes.drag_cd), 0, 100, 0,
+        "quadratic drag coefficient on the submerged projected area"),
+    NUM("bodies.floes.linear_damping_per_s", "1/s", OS(scene.floes.linear_damping), 0, 1e3, 0,
+        "linear drag: force = -c rho V_submerged v"),
+    NUM("bodies.floes.angular_damping_per_s", "1/s", OS(scene.floes.angular_damping), 0, 1e3, 0,
+        "angular drag: moment = -c rho V_submerged L^2 omega"),
+    BOOL("bodies.buoy.enabled", OS(scene.buoy.enabled), 0,
+         "a spherical buoy on a rigid tether ball-jointed to the hull"),
+    NUM("bodies.buoy.radius_m", "m", OS(scene.buoy.radius), 0, 100, LO, "buoy radius"),
+    NUM("bodies.buoy.mass_kg", "kg", OS(scene.buoy.mass), 0, 1e6, LO, "buoy mass"),
+    VEC("bodies.buoy.hull_point_m", "m", OS(scene.buoy.hull_point), -1000, 1000, 0,
+        "the tether's end on the hull, body frame FRD from O"),
+    NUM("bodies.buoy.tether_length_m", "m", OS(scene.buoy.tether_length), 0, 1e4, LO,
+        "hull point to buoy centre (> radius); the buoy starts straight above the hull point"),
+    INT("bodies.buoy.grid", OS(scene.buoy.grid), 1, 256, 0, "volume cells per axis of the buoy"),
 };
 const int ssio_n_keys = (int)(sizeof ssio_keys / sizeof ssio_keys[0]);
 
@@ -409,6 +440,16 @@ const SsioSection ssio_sections[] = {
      "`--engine ode`; the reference integrator refuses them."},
     {"obstacles.ice", 0, 0, 0, "An ice sheet: a box with a horizontal underside."},
     {"obstacles.seabed", 0, 0, 0, "A flat, horizontal, infinite seabed."},
+    {"bodies", 0, 0, 0,
+     "Other bodies in the boat's world (default: none), floating with the buoyancy and drag of "
+     "the volume-cell floaters (docs/scenes.md). Scenarios with bodies run with `--engine ode` or "
+     "`--engine bullet`; the reference integrator refuses them."},
+    {"bodies.floes", 0, 0, 0,
+     "A row of identical box ice floes: floe k starts at first_position_m + k spacing_m, level "
+     "and at rest. They collide with the hull, each other, the buoy and the obstacles."},
+    {"bodies.buoy", 0, 0, 0,
+     "A spherical buoy on a rigid tether: one ball joint at the hull point, the buoy's centre "
+     "tether_length_m from it; re-anchored after every COM move of the hull."},
 };
 const int ssio_n_sections = (int)(sizeof ssio_sections / sizeof ssio_sections[0]);
 

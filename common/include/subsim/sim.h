@@ -150,6 +150,91 @@ typedef struct ssContactStats {
     double final_net_buoyancy;   /**< buoyancy minus weight after the last step, N */
 } ssContactStats;
 
+/* ------------------------------------------------------------------------------------------ */
+/* Scene bodies: other floating bodies in the boat's world (engine runners only)               */
+/* ------------------------------------------------------------------------------------------ */
+
+/** Largest number of floes in a scenario. */
+#define SS_MAX_FLOES 64
+
+/** A row of identical box ice floes floating in the boat's world (engines with contact only: the
+ *  reference integrator cannot run them). Floe k (0-based) starts with its centre at
+ *  first + k spacing (NED), level, at rest; each is a free rigid body under gravity with the
+ *  buoyancy and drag of subsim/floater.h, colliding with the hull, the other floes, the buoy and
+ *  the obstacles. */
+typedef struct ssFloesDef {
+    int count;                   /**< number of floes, 0..SS_MAX_FLOES (default 0: none) */
+    double size[3];              /**< edge lengths along north, east and down, m (> 0; default
+                                      1.2, 1.2, 0.3) */
+    double density;              /**< ice density, kg/m^3 (> 0 and < the water's, so it floats;
+                                      default 917) */
+    double first[3];             /**< NED position of floe 0's centre, m (default 0, 0, 0) */
+    double spacing[3];           /**< offset from each floe to the next, NED, m (default 0, 2, 0);
+                                      floes must not overlap */
+    int afloat;                  /**< nonzero (default): each floe starts at its analytic
+                                      equilibrium draft (z = sea + (rho_ice/rho_w - 1/2) height),
+                                      the z components of first and spacing are ignored */
+    int grid;                    /**< volume cells per axis of each floe (1..256; default 16) */
+    double drag_cd;              /**< quadratic drag coefficient (floater.h; >= 0, default 1) */
+    double linear_damping;       /**< 1/s (floater.h; >= 0, default 0.5) */
+    double angular_damping;      /**< 1/s (floater.h; >= 0, default 0.5) */
+} ssFloesDef;
+
+/** A spherical buoy on a rigid tether (a rod with a ball joint at each end, modelled as one ball
+ *  joint between the hull and the buoy at the hull point: the buoy hangs at tether_length from
+ *  it), towed by the boat. The joint is re-anchored after every COM move of the hull. */
+typedef struct ssBuoyDef {
+    int enabled;                 /**< default 0 */
+    double radius;               /**< m (> 0; default 0.15) */
+    double mass;                 /**< kg (> 0; default 5) */
+    double hull_point[3];        /**< the tether's end on the hull, FRD body frame from O, m
+                                      (default 0.2, 0, -0.55: the sail top) */
+    double tether_length;        /**< from the hull point to the buoy's centre, m (> radius;
+                                      default 1.5); the buoy starts straight above the hull
+                                      point (world up) */
+    int grid;                    /**< volume cells per axis of the buoy (1..256; default 16) */
+} ssBuoyDef;
+
+/** The scene around the boat. Default: nothing. */
+typedef struct ssSceneDef {
+    ssFloesDef floes;
+    ssBuoyDef buoy;
+} ssSceneDef;
+
+/** 1 if the scenario has scene bodies (engine runners only). */
+#define SS_SCENARIO_HAS_BODIES(sc) ((sc)->scene.floes.count > 0 || (sc)->scene.buoy.enabled)
+
+/** Per-floe results of an engine run with scene bodies (summary.json "bodies"). */
+typedef struct ssFloeStats {
+    double max_speed;            /**< largest speed of the floe's centre, m/s */
+    double final_draft;          /**< depth of the floe's lowest corner below the sea at the end, m */
+    double final_fraction;       /**< submerged volume fraction at the end */
+    double max_kinetic_energy;   /**< largest translational + rotational kinetic energy, J */
+    double final_kinetic_energy; /**< J */
+    double max_energy;           /**< largest mechanical energy relative to the start, J: kinetic
+                                      + gravity + the hydrostatic potential (the work of the
+                                      buoyancy, integrated along the path) */
+    double displacement;         /**< horizontal distance from the start to the end, m */
+    double final_position[3];    /**< NED, m */
+    int finite;                  /**< 1 if every state stayed finite */
+} ssFloeStats;
+
+/** Scene results (floes, buoy) of an engine run. */
+typedef struct ssSceneStats {
+    int n_floes;
+    ssFloeStats floes[SS_MAX_FLOES];
+    double hull_max_speed;       /**< largest speed of O over the run, m/s */
+    double hull_work;            /**< work done by the contact forces of the hull on the floes
+                                      (integral of F . v over the run), J (ODE; -1 when not measured) */
+    int has_buoy;
+    double buoy_joint_error_max; /**< largest distance between the joint's two anchors, m */
+    double buoy_anchor_error_max;/**< largest distance of the hull-side anchor from its hull
+                                      point after a mass push, m (the re-anchoring) */
+    double buoy_tension_max;     /**< largest joint force, N */
+    double buoy_final_depth;     /**< NED depth of the buoy's centre at the end, m */
+    double buoy_max_speed;       /**< m/s */
+} ssSceneStats;
+
 typedef struct ssScenario {
     char name[64];
     ssBoatDef boat;
@@ -158,6 +243,7 @@ typedef struct ssScenario {
     ssInitDef init;
     ssRunDef run;
     ssObstaclesDef obstacles;    /**< default: none */
+    ssSceneDef scene;            /**< other bodies (floes, a buoy); default: none */
 } ssScenario;
 
 /** The seed paper's case with our documented representative values (see sim.c): BB2 at 1/20,
