@@ -116,6 +116,62 @@ static int runner_engine_contacts(const RunnerEngine *eng, void *self, ssContact
     return 0;
 }
 
+/* Optional scene statistics (bodies.floes, bodies.buoy) of an engine: 1 when the run has
+ * scene bodies (out filled), 0 otherwise. */
+static int runner_engine_scene(const RunnerEngine *eng, void *self, ssSceneStats *out)
+{
+    memset(out, 0, sizeof *out);
+#ifdef SUBSIM_HAVE_ODE
+    if (!strcmp(eng->name, "ode")) return ss_ode_runner_scene(self, out);
+#endif
+#ifdef SUBSIM_HAVE_BULLET
+    if (!strcmp(eng->name, "bullet")) return ss_bullet_runner_scene(self, out);
+#endif
+    (void)eng;
+    (void)self;
+    return 0;
+}
+
+/* summary.json "bodies": per-floe and buoy statistics */
+static json_t *scene_json(const ssSceneStats *b)
+{
+    json_t *o = json_object();
+    json_object_set_new(o, "hull_max_speed_mps", json_real(b->hull_max_speed));
+    json_object_set_new(o, "hull_work_on_floes_j", json_real(b->hull_work));
+    json_object_set_new(o, "floes_energy_gain_max_j", json_real(b->floes_energy_gain_max));
+    json_object_set_new(o, "energy_excess_max_j", json_real(b->energy_excess_max));
+    json_t *fl = json_array();
+    for (int i = 0; i < b->n_floes; i++) {
+        const ssFloeStats *f = &b->floes[i];
+        json_t *x = json_object();
+        json_object_set_new(x, "max_speed_mps", json_real(f->max_speed));
+        json_object_set_new(x, "final_draft_m", json_real(f->final_draft));
+        json_object_set_new(x, "final_submerged_fraction", json_real(f->final_fraction));
+        json_object_set_new(x, "max_kinetic_energy_j", json_real(f->max_kinetic_energy));
+        json_object_set_new(x, "final_kinetic_energy_j", json_real(f->final_kinetic_energy));
+        json_object_set_new(x, "max_energy_gain_j", json_real(f->max_energy));
+        json_object_set_new(x, "displacement_m", json_real(f->displacement));
+        json_t *p = json_array();
+        for (int k = 0; k < 3; k++) json_array_append_new(p, json_real(f->final_position[k]));
+        json_object_set_new(x, "final_position_m", p);
+        json_object_set_new(x, "finite", json_boolean(f->finite));
+        json_array_append_new(fl, x);
+    }
+    json_object_set_new(o, "floes", fl);
+    if (b->has_buoy) {
+        json_t *y = json_object();
+        json_object_set_new(y, "joint_error_max_m", json_real(b->buoy_joint_error_max));
+        json_object_set_new(y, "anchor_error_max_m", json_real(b->buoy_anchor_error_max));
+        json_object_set_new(y, "tether_tension_max_n", json_real(b->buoy_tension_max));
+        json_object_set_new(y, "final_depth_m", json_real(b->buoy_final_depth));
+        json_object_set_new(y, "max_speed_mps", json_real(b->buoy_max_speed));
+        json_object_set_new(o, "buoy", y);
+    }
+    return o;
+}
+
+static const ssSceneStats *g_scene_stats; /* set by runner_run around its write_summary call only */
+
 /* Engines that create contacts with the scenario's obstacles. */
 static int engine_has_contact(const char *name) { return !strcmp(name, "ode") || !strcmp(name, "bullet"); }
 
@@ -173,6 +229,7 @@ static int write_summary(const ssResultsDir *rd, const ssScenario *sc, const Run
         json_object_set_new(o, "final_contact_force_n", json_real(cs->final_contact_force));
         json_object_set_new(o, "final_net_buoyancy_n", json_real(cs->final_net_buoyancy));
     }
+    if (g_scene_stats) json_object_set_new(o, "bodies", scene_json(g_scene_stats));
     FILE *f = ss_results_open(rd, "summary.json");
     if (!f) {
         json_decref(o);
@@ -200,6 +257,13 @@ int runner_run(const ssScenario *sc, const RunOptions *opt, RunSummary *s, char 
                  "(it has no contact); use --engine ode or bullet", sc->name, sc->obstacles.ice.enabled ? "obstacles.ice" : "",
                  sc->obstacles.ice.enabled && sc->obstacles.seabed.enabled ? ", " : "",
                  sc->obstacles.seabed.enabled ? "obstacles.seabed" : "", eng->name);
+        return 2;
+    }
+    if (SS_SCENARIO_HAS_BODIES(sc) && !engine_has_contact(eng->name)) {
+        snprintf(msg, mn, "scenario '%s' has scene bodies (%s%s%s): they need an engine, which --engine %s is not; "
+                 "use --engine ode or bullet", sc->name, sc->scene.floes.count > 0 ? "bodies.floes" : "",
+                 sc->scene.floes.count > 0 && sc->scene.buoy.enabled ? ", " : "",
+                 sc->scene.buoy.enabled ? "bodies.buoy" : "", eng->name);
         return 2;
     }
     ssError err = {0};
@@ -326,7 +390,11 @@ int runner_run(const ssScenario *sc, const RunOptions *opt, RunSummary *s, char 
         rc = rc ? rc : 1;
         have_contacts = 0;
     }
-    if (write_summary(&rd, sc, opt, s, have_contacts > 0 ? &cstats : NULL) != 0) {
+    ssSceneStats sstats;
+    g_scene_stats = runner_engine_scene(eng, e, &sstats) > 0 ? &sstats : NULL;
+    const int wrc = write_summary(&rd, sc, opt, s, have_contacts > 0 ? &cstats : NULL);
+    g_scene_stats = NULL;
+    if (wrc != 0) {
         snprintf(msg, mn, "cannot write summary.json in %s", rd.partial_dir);
         rc = 1;
         goto done;

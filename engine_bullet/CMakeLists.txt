@@ -12,6 +12,7 @@ message(STATUS "subsim: Bullet ${BULLET_VERSION} (float64) found - building the 
 add_library(subsim_bullet
   src/subsim_bullet.cpp
   src/bullet_runner.c
+  src/bullet_runner_scene.c
 )
 add_library(subsim::bullet ALIAS subsim_bullet)
 target_include_directories(subsim_bullet

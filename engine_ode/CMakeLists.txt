@@ -9,6 +9,7 @@ add_library(subsim_ode
   src/subsim_ode.c
   src/ode_runner.c
   src/subsim_ode_floater.c
+  src/ode_runner_scene.c
 )
 add_library(subsim::ode ALIAS subsim_ode)
 target_include_directories(subsim_ode

@@ -203,6 +203,10 @@ int ss_bullet_world_add_sphere(ssBulletWorld *w, double radius, double mass, con
 /** The btRigidBody* of a body added through the helper (NULL if the index is out of range); the
  *  helper owns it. */
 void *ss_bullet_world_body(const ssBulletWorld *w, int index);
+/** Sets one body's own gravity (btRigidBody::setGravity, engine world m/s^2; e.g. scene bodies in
+ *  a world whose gravity is 0 because the subs apply their weight themselves). Bullet resets it
+ *  when the world's gravity is set again. 0, or -1 on bad arguments. */
+int ss_bullet_body_set_gravity(void *body, const double g[3]);
 
 /* ---- joints on the hull --------------------------------------------------------------------- */
 /* Bullet keeps a constraint's pivot in each body's frame, and the hull's body frame is its COM and

@@ -33,6 +33,14 @@ void ss_bullet_runner_contact_now(const void *self, double *force_n, double *pen
  *  and the part of it inside the load path (model_s, s). 0 on success, -1 for a NULL runner. */
 int ss_bullet_runner_stats(const void *self, double *adapter_s, double *model_s);
 
+/** Scene statistics (sim.h ssSceneStats) so far: the scenario's bodies (bodies.floes,
+ *  bodies.buoy) live in the runner's world as floaters on world-helper bodies with their own
+ *  gravity, colliding through Bullet with the hull, each other and the obstacles (their contacts
+ *  with the hull count in the hull's contact statistics); the buoy hangs on a
+ *  btPoint2PointConstraint at its hull point (ss_bullet_sub_attach_constraint). hull_work is -1
+ *  (not measured). Returns 1 if the scenario has bodies, 0 if not (out zeroed). */
+int ss_bullet_runner_scene(const void *self, ssSceneStats *out);
+
 #ifdef __cplusplus
 }
 #endif

@@ -8,6 +8,7 @@
 
 #include "subsim/adapter.h"
 #include "subsim_bullet.h"
+#include "bullet_runner_scene.h"
 #ifdef SUBSIM_HAVE_CONTACT
 #include "subsim_contact.h"
 #endif
@@ -35,6 +36,7 @@ typedef struct BulletRunner {
     double force_now, pen_now;
     int points_now;
     ssContactStats stats;
+    BulletScene *scene;       /* bodies.floes / bodies.buoy (bullet_runner_scene.c); NULL if none */
 } BulletRunner;
 
 static ssStatus nomem(ssError *err, const char *what)
@@ -157,6 +159,7 @@ void ss_bullet_runner_destroy(void *self)
 {
     BulletRunner *r = self;
     if (!r) return;
+    bullet_scene_destroy(r->scene);
     ss_bullet_sub_destroy(r->sub);
     ss_bullet_world_destroy(r->world);
     free(r->pts);
@@ -183,7 +186,8 @@ void *ss_bullet_runner_create(const ssModel *model, ssError *err)
     ssBulletDef def = ss_bullet_default_def();
     r->hull_convex = def.hull_shape == SS_BULLET_HULL_CONVEX;
     r->sub = ss_bullet_sub_create(ss_bullet_world_handle(r->world), model, &def, err);
-    if (!r->sub || ss_bullet_sub_state(r->sub, r->x, err) != SS_OK || setup_obstacles(r, &def, err) != SS_OK) {
+    if (!r->sub || ss_bullet_sub_state(r->sub, r->x, err) != SS_OK || setup_obstacles(r, &def, err) != SS_OK ||
+        bullet_scene_create(r->world, r->sub, ss_model_scenario(model), &def.frame, &r->scene, err) != SS_OK) {
         ss_bullet_runner_destroy(r);
         return NULL;
     }
@@ -213,6 +217,7 @@ ssStatus ss_bullet_runner_step(void *self, double dt, ssError *err)
         return SS_ERR_NUMERIC;
     }
     if (r->pts) contact_measure(r);
+    if (r->scene && (st = bullet_scene_after_step(r->scene, dt, err)) != SS_OK) return st;
     return ss_bullet_sub_state(r->sub, r->x, err);
 }
 
@@ -256,4 +261,11 @@ int ss_bullet_runner_stats(const void *self, double *adapter_s, double *model_s)
     if (adapter_s) *adapter_s = st.adapter_time;
     if (model_s) *model_s = st.model_time;
     return 0;
+}
+
+int ss_bullet_runner_scene(const void *self, ssSceneStats *out)
+{
+    const BulletRunner *r = self;
+    bullet_scene_stats(r ? r->scene : NULL, out);
+    return r && r->scene ? 1 : 0;
 }

@@ -883,6 +883,13 @@ extern "C" int ss_bullet_world_add_sphere(ssBulletWorld *w, double radius, doubl
     return static_cast<int>(w->statics.size()) - 1;
 }
 
+extern "C" int ss_bullet_body_set_gravity(void *body, const double g[3])
+{
+    if (!body || !g || !std::isfinite(g[0]) || !std::isfinite(g[1]) || !std::isfinite(g[2])) return -1;
+    static_cast<btRigidBody *>(body)->setGravity(v3(g));
+    return 0;
+}
+
 extern "C" void *ss_bullet_world_body(const ssBulletWorld *w, int index)
 {
     if (!w || index < 0 || index >= static_cast<int>(w->statics.size())) return nullptr;

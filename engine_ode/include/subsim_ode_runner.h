@@ -52,6 +52,13 @@ void ss_ode_runner_penetration_check(const void *self, double *ruler_now, double
  *  adapter's own share is adapter_s - model_s). Returns 0, -1 on a NULL runner. */
 int ss_ode_runner_stats(const void *self, double *adapter_s, double *model_s);
 
+/** Scene statistics (sim.h ssSceneStats: floes, buoy) so far. The scenario's bodies (bodies.floes,
+ *  bodies.buoy) live in the runner's world as floaters (subsim_ode_floater.h) with their weights
+ *  applied by the runner, colliding with the hull, each other and the obstacles; the buoy hangs on
+ *  a ball joint at its hull point (ss_ode_sub_attach_joint). Returns 1 if the scenario has bodies,
+ *  0 if not (out zeroed). */
+int ss_ode_runner_scene(const void *self, ssSceneStats *out);
+
 #ifdef __cplusplus
 }
 #endif

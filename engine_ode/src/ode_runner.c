@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "subsim_ode.h"
+#include "ode_runner_scene.h"
 #ifdef SUBSIM_HAVE_CONTACT
 #include "subsim_contact.h"
 #endif
@@ -44,12 +45,14 @@ typedef struct OdeRunner {
     double pen_ruler_now, pen_ruler_max; /* the libccd ruler (subsim_contact.h); -1 when absent */
     int points_now;
     ssContactStats stats;
+    OdeScene *scene;               /* bodies.floes / bodies.buoy (ode_runner_scene.c); NULL if none */
 } OdeRunner;
 
 void ss_ode_runner_destroy(void *self)
 {
     OdeRunner *r = self;
     if (!r) return;
+    ode_scene_destroy(r->scene);
     ss_ode_sub_destroy(r->sub);
     for (int k = 0; k < N_OBST; k++)
         if (r->obst[k]) dGeomDestroy(r->obst[k]);
@@ -114,6 +117,7 @@ static void near_cb(void *data, dGeomID g1, dGeomID g2)
 {
     OdeRunner *r = data;
     if (r->cb_status != SS_OK) return;
+    if (r->scene && ode_scene_near(r->scene, g1, g2, r->contacts, r->dt)) return;
     int k1 = -1, k2 = -1;
     for (int k = 0; k < N_OBST; k++) {
         if (r->obst[k] && g1 == r->obst[k]) k1 = k;
@@ -254,7 +258,8 @@ void *ss_ode_runner_create(const ssModel *model, ssError *err)
     dWorldSetGravity(r->world, 0, 0, 0);
     ssOdeDef def = ss_ode_default_def();
     r->sub = ss_ode_sub_create(r->world, r->space, model, &def, err);
-    if (!r->sub || ss_ode_sub_state(r->sub, r->x, err) != SS_OK || setup_obstacles(r, model, &def, err) != SS_OK) {
+    if (!r->sub || ss_ode_sub_state(r->sub, r->x, err) != SS_OK || setup_obstacles(r, model, &def, err) != SS_OK ||
+        ode_scene_create(r->world, r->space, r->sub, ss_model_scenario(model), &def.frame, &r->scene, err) != SS_OK) {
         ss_ode_runner_destroy(r);
         return NULL;
     }
@@ -267,12 +272,13 @@ ssStatus ss_ode_runner_step(void *self, double dt, ssError *err)
     ssStatus st = ss_ode_sub_prestep(r->sub, dt, err);
     if (st != SS_OK) return st;
     r->n_joints = 0;
-    if (r->contacts) {
+    if (r->scene && (st = ode_scene_prestep(r->scene, dt, err)) != SS_OK) return st;
+    if (r->contacts || r->scene) {
         r->dt = dt;
         r->cb_status = SS_OK;
         dSpaceCollide(r->space, r, near_cb);
         if (r->cb_status != SS_OK) {
-            dJointGroupEmpty(r->contacts);
+            if (r->contacts) dJointGroupEmpty(r->contacts);
             if (err) *err = r->cb_err;
             return r->cb_status;
         }
@@ -289,6 +295,7 @@ ssStatus ss_ode_runner_step(void *self, double dt, ssError *err)
         contact_measure(r);
         dJointGroupEmpty(r->contacts);
     }
+    if (r->scene) ode_scene_after_step(r->scene, dt);
     return ss_ode_sub_state(r->sub, r->x, err);
 }
 
@@ -350,4 +357,11 @@ const double *ss_ode_runner_state(const void *self) { return ((const OdeRunner *
 ssStatus ss_ode_runner_loads(void *self, ssLoads *out, ssError *err)
 {
     return ss_ode_sub_loads(((OdeRunner *)self)->sub, out, err);
+}
+
+int ss_ode_runner_scene(const void *self, ssSceneStats *out)
+{
+    const OdeRunner *r = self;
+    ode_scene_stats(r ? r->scene : NULL, out);
+    return r && r->scene ? 1 : 0;
 }

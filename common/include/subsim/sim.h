@@ -224,8 +224,15 @@ typedef struct ssSceneStats {
     int n_floes;
     ssFloeStats floes[SS_MAX_FLOES];
     double hull_max_speed;       /**< largest speed of O over the run, m/s */
-    double hull_work;            /**< work done by the contact forces of the hull on the floes
-                                      (integral of F . v over the run), J (ODE; -1 when not measured) */
+    double hull_work;            /**< work done by the hull's contact forces on the floes
+                                      (integral of F . v + T . omega over the run), J; -1 when
+                                      the engine does not measure it */
+    double floes_energy_gain_max;/**< largest total mechanical-energy gain of the floes over
+                                      their start (sum of ssFloeStats energies), J: with no energy
+                                      created it stays below hull_work (+ integration error) */
+    double energy_excess_max;    /**< largest (total floe energy gain - hull work so far) over
+                                      the run, J: <= 0 up to integration error when the scene
+                                      creates no energy (drag and inelastic contact remove it) */
     int has_buoy;
     double buoy_joint_error_max; /**< largest distance between the joint's two anchors, m */
     double buoy_anchor_error_max;/**< largest distance of the hull-side anchor from its hull

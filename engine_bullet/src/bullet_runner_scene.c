@@ -1,0 +1,234 @@
+/* The Bullet runner's scene bodies (bullet_runner_scene.h): floes and a tethered buoy as floaters
+ * (subsim_bullet.h) on world-helper bodies, and what summary.json reports about them.
+ *
+ * Bullet collides them with everything (its defaults: friction 0.5, restitution 0, split impulse);
+ * the runner's world has gravity 0 (the sub applies its own weight), so each scene body gets its
+ * own gravity (ss_bullet_body_set_gravity). Energies as in the ODE runner (ode_runner_scene.c):
+ * E = kinetic - m g z + U_b, U_b minus the buoyancy's work along the path. The hull's work on the
+ * floes is not measured here (hull_work = -1): Bullet's manifolds give impulses per pair only
+ * after the fact. */
+#include "bullet_runner_scene.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+typedef struct BFloe {
+    void *body;
+    ssBulletFloater *fl;
+    double mass, I[3], L[3];
+    double E0, Ub, start[3];
+    ssFloeStats st;
+} BFloe;
+
+struct BulletScene {
+    ssBulletWorld *w;
+    ssBulletSub *sub;
+    const ssScenario *sc;
+    ssFrameMap map;
+    double up[3], g;
+    int n;
+    BFloe floe[SS_MAX_FLOES];
+    int has_buoy, joint;
+    void *buoy;
+    ssBulletFloater *buoy_fl;
+    double hull_point_b[3];   /* the tether's hull point, engine hull axes */
+    ssSceneStats st;
+};
+
+static double dot3(const double *a, const double *b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+static void cross3(const double a[3], const double b[3], double o[3])
+{
+    o[0] = a[1] * b[2] - a[2] * b[1];
+    o[1] = a[2] * b[0] - a[0] * b[2];
+    o[2] = a[0] * b[1] - a[1] * b[0];
+}
+
+static double kinetic(const ssFloaterPose *ps, double m, const double I[3])
+{
+    double wb[3];
+    for (int i = 0; i < 3; i++) wb[i] = ps->R[0][i] * ps->omega[0] + ps->R[1][i] * ps->omega[1] + ps->R[2][i] * ps->omega[2];
+    return 0.5 * m * dot3(ps->velocity, ps->velocity) + 0.5 * (I[0] * wb[0] * wb[0] + I[1] * wb[1] * wb[1] + I[2] * wb[2] * wb[2]);
+}
+
+static void tune(ssFloaterDef *d, const ssScenario *sc, int grid)
+{
+    d->grid[0] = d->grid[1] = d->grid[2] = grid;
+    d->water_density = sc->env.water_density;
+    d->gravity = sc->env.gravity;
+    d->sea_z = sc->env.sea_level_z;
+    memcpy(d->current, sc->env.current, sizeof d->current);
+}
+
+void bullet_scene_destroy(BulletScene *s)
+{
+    if (!s) return;
+    if (s->has_buoy) {
+        ss_bullet_sub_detach_constraint(s->sub, ss_bullet_world_joint(s->w, s->joint));
+        ss_bullet_world_remove_joint(s->w, s->joint);
+    }
+    ss_bullet_floater_destroy(s->buoy_fl);
+    for (int i = 0; i < s->n; i++) ss_bullet_floater_destroy(s->floe[i].fl);
+    free(s);
+}
+
+ssStatus bullet_scene_create(ssBulletWorld *w, ssBulletSub *sub, const ssScenario *sc, const ssWorldFrame *frame,
+                             BulletScene **out, ssError *err)
+{
+    *out = NULL;
+    if (!SS_SCENARIO_HAS_BODIES(sc)) return SS_OK;
+    BulletScene *s = calloc(1, sizeof *s);
+    if (!s) return ss_error_set(err, SS_ERR_NOMEM, "bodies", "out of memory creating the scene bodies");
+    s->w = w;
+    s->sub = sub;
+    s->sc = sc;
+    s->g = sc->env.gravity;
+    ssStatus st = ss_frame_map_init(&s->map, frame, sc->env.sea_level_z, err);
+    if (st != SS_OK) goto fail;
+    const double down_ned[3] = {0, 0, -1};
+    ss_frame_vec_from_ned(&s->map, down_ned, s->up);
+    const double gvec[3] = {-s->g * s->up[0], -s->g * s->up[1], -s->g * s->up[2]};
+    void *world = ss_bullet_world_handle(w);
+    const ssFloesDef *fd = &sc->scene.floes;
+    for (int i = 0; i < fd->count; i++) {
+        BFloe *f = &s->floe[i];
+        double c[3], ce[3], half[3];
+        for (int k = 0; k < 3; k++) c[k] = fd->first[k] + i * fd->spacing[k];
+        if (fd->afloat) c[2] = sc->env.sea_level_z + (fd->density / sc->env.water_density - 0.5) * fd->size[2];
+        ss_frame_pos_from_ned(&s->map, c, ce);
+        for (int j = 0; j < 3; j++) {
+            f->L[j] = 0.0;
+            for (int k = 0; k < 3; k++) f->L[j] += fabs(s->map.C[k][j]) * fd->size[k];
+            half[j] = 0.5 * f->L[j];
+        }
+        f->mass = fd->density * fd->size[0] * fd->size[1] * fd->size[2];
+        for (int j = 0; j < 3; j++) f->I[j] = f->mass / 12.0 * (f->L[(j + 1) % 3] * f->L[(j + 1) % 3] + f->L[(j + 2) % 3] * f->L[(j + 2) % 3]);
+        int idx = ss_bullet_world_add_box(w, half, f->mass, ce);
+        f->body = ss_bullet_world_body(w, idx);
+        if (!f->body) {
+            st = ss_error_set(err, SS_ERR_NOMEM, "bodies.floes", "cannot create floe %d", i);
+            goto fail;
+        }
+        ss_bullet_body_set_gravity(f->body, gvec);
+        ssFloaterDef d;
+        if ((st = ss_bullet_floater_def_from_body(f->body, &d, err)) != SS_OK) goto fail;
+        tune(&d, sc, fd->grid);
+        d.drag_cd = fd->drag_cd;
+        d.linear_damping = fd->linear_damping;
+        d.angular_damping = fd->angular_damping;
+        f->fl = ss_bullet_floater_create(world, f->body, &d, frame, err);
+        s->n = i + 1;
+        if (!f->fl) {
+            st = err ? err->status : SS_ERR_INVALID;
+            goto fail;
+        }
+        ssFloaterPose ps;
+        ss_bullet_floater_pose(f->fl, &ps, NULL);
+        f->E0 = kinetic(&ps, f->mass, f->I) - f->mass * s->g * ps.position[2];
+        memcpy(f->start, ps.position, sizeof f->start);
+        f->st.finite = 1;
+    }
+    const ssBuoyDef *bd = &sc->scene.buoy;
+    if (bd->enabled) {
+        double hp[3], hv[3], bp[3];
+        ss_frame_vec_from_ned(&s->map, bd->hull_point, s->hull_point_b);
+        ss_bullet_sub_hull_point(sub, s->hull_point_b, hp, hv);
+        for (int k = 0; k < 3; k++) bp[k] = hp[k] + bd->tether_length * s->up[k];
+        int idx = ss_bullet_world_add_sphere(w, bd->radius, bd->mass, bp);
+        s->buoy = ss_bullet_world_body(w, idx);
+        if (!s->buoy) {
+            st = ss_error_set(err, SS_ERR_NOMEM, "bodies.buoy", "cannot create the buoy");
+            goto fail;
+        }
+        ss_bullet_body_set_gravity(s->buoy, gvec);
+        ssFloaterDef d;
+        if ((st = ss_bullet_floater_def_from_body(s->buoy, &d, err)) != SS_OK) goto fail;
+        tune(&d, sc, bd->grid);
+        s->buoy_fl = ss_bullet_floater_create(world, s->buoy, &d, frame, err);
+        if (!s->buoy_fl) {
+            st = err ? err->status : SS_ERR_INVALID;
+            goto fail;
+        }
+        s->joint = ss_bullet_world_add_ball_joint(w, ss_bullet_sub_body(sub), s->buoy, hp);
+        if (s->joint < 0) {
+            st = ss_error_set(err, SS_ERR_INVALID, "bodies.buoy", "cannot create the tether joint");
+            goto fail;
+        }
+        s->has_buoy = 1;
+        if ((st = ss_bullet_sub_attach_constraint(sub, ss_bullet_world_joint(w, s->joint), bd->hull_point, err)) != SS_OK) goto fail;
+    }
+    s->st.n_floes = s->n;
+    s->st.has_buoy = s->has_buoy;
+    s->st.hull_work = -1.0;
+    *out = s;
+    return SS_OK;
+fail:
+    bullet_scene_destroy(s);
+    return st;
+}
+
+ssStatus bullet_scene_after_step(BulletScene *s, double dt, ssError *err)
+{
+    double gain = 0.0;
+    for (int i = 0; i < s->n; i++) {
+        BFloe *f = &s->floe[i];
+        ssStatus st = ss_bullet_floater_error(f->fl, err);
+        if (st != SS_OK) return st;
+        ssFloaterLoads L;
+        ssFloaterPose ps;
+        ss_bullet_floater_last(f->fl, &L);
+        if (ss_bullet_floater_pose(f->fl, &ps, NULL) != SS_OK) {
+            f->st.finite = 0;
+            continue;
+        }
+        double r[3] = {L.cb_world[0] - ps.position[0], L.cb_world[1] - ps.position[1], L.cb_world[2] - ps.position[2]}, Mb[3];
+        cross3(r, L.buoyancy, Mb);
+        f->Ub -= dt * (dot3(L.buoyancy, ps.velocity) + dot3(Mb, ps.omega));
+        const double ke = kinetic(&ps, f->mass, f->I);
+        const double E = ke - f->mass * s->g * ps.position[2] + f->Ub;
+        f->st.max_speed = fmax(f->st.max_speed, sqrt(dot3(ps.velocity, ps.velocity)));
+        f->st.max_kinetic_energy = fmax(f->st.max_kinetic_energy, ke);
+        f->st.final_kinetic_energy = ke;
+        f->st.max_energy = fmax(f->st.max_energy, E - f->E0);
+        gain += E - f->E0;
+        double lowest = ps.position[2];
+        for (int j = 0; j < 3; j++) lowest += 0.5 * fabs(ps.R[2][j]) * f->L[j];
+        f->st.final_draft = lowest - s->sc->env.sea_level_z;
+        f->st.final_fraction = L.fraction;
+        memcpy(f->st.final_position, ps.position, sizeof ps.position);
+        f->st.displacement = hypot(ps.position[0] - f->start[0], ps.position[1] - f->start[1]);
+        if (!isfinite(E)) f->st.finite = 0;
+    }
+    s->st.floes_energy_gain_max = fmax(s->st.floes_energy_gain_max, gain);
+    s->st.energy_excess_max = NAN; /* needs the hull's work, not measured in Bullet */
+    double hp[3], hv[3], o[3], vo[3];
+    const double zero[3] = {0, 0, 0};
+    ss_bullet_sub_hull_point(s->sub, s->hull_point_b, hp, hv);
+    ss_bullet_sub_hull_point(s->sub, zero, o, vo); /* O */
+    s->st.hull_max_speed = fmax(s->st.hull_max_speed, sqrt(dot3(vo, vo)));
+    if (s->has_buoy) {
+        ssStatus st = ss_bullet_floater_error(s->buoy_fl, err);
+        if (st != SS_OK) return st;
+        double pa[3], pb[3], fa[3];
+        ss_bullet_world_joint_state(s->w, s->joint, pa, pb, fa);
+        const double d[3] = {pa[0] - pb[0], pa[1] - pb[1], pa[2] - pb[2]};
+        const double e[3] = {pa[0] - hp[0], pa[1] - hp[1], pa[2] - hp[2]};
+        s->st.buoy_joint_error_max = fmax(s->st.buoy_joint_error_max, sqrt(dot3(d, d)));
+        s->st.buoy_anchor_error_max = fmax(s->st.buoy_anchor_error_max, sqrt(dot3(e, e)));
+        s->st.buoy_tension_max = fmax(s->st.buoy_tension_max, sqrt(dot3(fa, fa)));
+        ssFloaterPose ps;
+        if (ss_bullet_floater_pose(s->buoy_fl, &ps, NULL) == SS_OK) {
+            s->st.buoy_final_depth = ps.position[2] - s->sc->env.sea_level_z;
+            s->st.buoy_max_speed = fmax(s->st.buoy_max_speed, sqrt(dot3(ps.velocity, ps.velocity)));
+        }
+    }
+    return SS_OK;
+}
+
+void bullet_scene_stats(const BulletScene *s, ssSceneStats *out)
+{
+    memset(out, 0, sizeof *out);
+    if (!s) return;
+    *out = s->st;
+    for (int i = 0; i < s->n; i++) out->floes[i] = s->floe[i].st;
+}

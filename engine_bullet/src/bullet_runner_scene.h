@@ -1,0 +1,22 @@
+/* Private to the Bullet runner: the scenario's scene bodies (bodies.floes, bodies.buoy; sim.h
+ * ssSceneDef) in the runner's world — floaters on world-helper bodies (subsim_bullet.h), the
+ * buoy's ball joint on the hull (re-pivoted by the adapter), and the per-body statistics. */
+#ifndef SUBSIM_BULLET_RUNNER_SCENE_H
+#define SUBSIM_BULLET_RUNNER_SCENE_H
+
+#include "subsim_bullet.h"
+
+typedef struct BulletScene BulletScene;
+
+/** Builds the bodies of sc->scene in the helper world w (frame `frame`); *out = NULL when the
+ *  scenario has none. */
+ssStatus bullet_scene_create(ssBulletWorld *w, ssBulletSub *sub, const ssScenario *sc, const ssWorldFrame *frame,
+                             BulletScene **out, ssError *err);
+/** Detaches and frees the floaters and the joint (the bodies belong to the helper world). */
+void bullet_scene_destroy(BulletScene *s);
+/** After stepSimulation: floater errors, energies, speeds, joint error and tension. */
+ssStatus bullet_scene_after_step(BulletScene *s, double dt, ssError *err);
+/** The statistics so far (zeros when s is NULL). */
+void bullet_scene_stats(const BulletScene *s, ssSceneStats *out);
+
+#endif

@@ -1,0 +1,366 @@
+/* The ODE runner's scene bodies (ode_runner_scene.h): floes and a tethered buoy as floaters in the
+ * runner's world, their contacts, and what summary.json reports about them.
+ *
+ * Contacts between a scene body and the hull, another scene body or an obstacle use ODE contact
+ * joints whose softness follows the adapter's rule (subsim_ode.h, engines.md): the stiffness kp =
+ * M (2 pi / T)^2 and damping kd = 2 zeta sqrt(kp M) with M the pair's reduced mass (the hull's
+ * engine mass, a floe's mass; an obstacle is infinitely heavy), T and zeta the ssOdeDef defaults,
+ * shared by the n points of the pair: ERP = h kp / (h kp + kd), CFM = n / (h kp + kd).
+ *
+ * Energy bookkeeping per floe (NED): E = 1/2 m v^2 + 1/2 w.I w - m g z + U_b, with U_b the
+ * hydrostatic potential accumulated as minus the work of the buoyancy (force at the submerged
+ * centroid) along the path. Drag only removes energy; the hull's contact forces do work W (the
+ * integral of F.v + T.w on the floes). */
+#include "ode_runner_scene.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define SCENE_MAX_CONTACTS 8
+#define SCENE_MAX_JOINTS 4096
+
+typedef struct Floe {
+    dBodyID body;
+    dGeomID geom;
+    ssOdeFloater *fl;
+    double mass, I[3];        /* principal moments, engine body axes (the box axes) */
+    double L[3];              /* edge lengths, engine body axes */
+    double E0, Ub, start[3];
+    ssFloeStats st;
+} Floe;
+
+struct OdeScene {
+    dWorldID world;
+    dSpaceID space;
+    ssOdeSub *sub;
+    const ssScenario *sc;
+    ssFrameMap map;
+    double up[3], g;
+    ssOdeDef def;
+    int n;
+    Floe floe[SS_MAX_FLOES];
+    /* buoy */
+    int has_buoy;
+    dBodyID buoy;
+    dGeomID buoy_geom;
+    ssOdeFloater *buoy_fl;
+    dJointID joint;
+    dJointFeedback joint_fb;
+    double buoy_mass;
+    /* contacts with scene bodies */
+    dJointGroupID contacts;
+    dJointFeedback fb[SCENE_MAX_JOINTS];
+    int fb_floe[SCENE_MAX_JOINTS];   /* the floe of a hull-floe contact, -1 for others */
+    int fb_floe_is2[SCENE_MAX_JOINTS];
+    int n_joints;
+    /* stats */
+    ssSceneStats st;
+    double hull_work;
+};
+
+static double dot3(const double *a, const double *b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+static void cross3(const double a[3], const double b[3], double o[3])
+{
+    o[0] = a[1] * b[2] - a[2] * b[1];
+    o[1] = a[2] * b[0] - a[0] * b[2];
+    o[2] = a[0] * b[1] - a[1] * b[0];
+}
+
+static int floe_of_geom(const OdeScene *s, dGeomID g)
+{
+    for (int i = 0; i < s->n; i++)
+        if (s->floe[i].geom == g) return i;
+    return -1;
+}
+
+/* kinetic energy of a body with principal moments I (body axes) */
+static double kinetic(dBodyID b, double m, const double I[3])
+{
+    const dReal *v = dBodyGetLinearVel(b), *w = dBodyGetAngularVel(b), *R = dBodyGetRotation(b);
+    double wb[3];
+    for (int i = 0; i < 3; i++) wb[i] = R[0 * 4 + i] * w[0] + R[1 * 4 + i] * w[1] + R[2 * 4 + i] * w[2];
+    return 0.5 * m * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]) +
+           0.5 * (I[0] * wb[0] * wb[0] + I[1] * wb[1] * wb[1] + I[2] * wb[2] * wb[2]);
+}
+
+static double floe_energy(const OdeScene *s, const Floe *f, double *speed, double pos_ned[3])
+{
+    ssFloaterPose ps;
+    ss_ode_floater_pose(f->fl, &ps, NULL);
+    if (speed) *speed = sqrt(dot3(ps.velocity, ps.velocity));
+    if (pos_ned) memcpy(pos_ned, ps.position, sizeof ps.position);
+    return kinetic(f->body, f->mass, f->I) - f->mass * s->g * ps.position[2] + f->Ub;
+}
+
+static ssFloaterDef floater_def(const ssScenario *sc, int grid)
+{
+    ssFloaterDef d = ss_default_floater_def();
+    d.grid[0] = d.grid[1] = d.grid[2] = grid;
+    d.water_density = sc->env.water_density;
+    d.gravity = sc->env.gravity;
+    d.sea_z = sc->env.sea_level_z;
+    memcpy(d.current, sc->env.current, sizeof d.current);
+    return d;
+}
+
+void ode_scene_destroy(OdeScene *s)
+{
+    if (!s) return;
+    if (s->joint) {
+        ss_ode_sub_detach_joint(s->sub, s->joint);
+        dJointDestroy(s->joint);
+    }
+    ss_ode_floater_destroy(s->buoy_fl);
+    if (s->buoy_geom) dGeomDestroy(s->buoy_geom);
+    if (s->buoy) dBodyDestroy(s->buoy);
+    for (int i = 0; i < s->n; i++) {
+        ss_ode_floater_destroy(s->floe[i].fl);
+        if (s->floe[i].geom) dGeomDestroy(s->floe[i].geom);
+        if (s->floe[i].body) dBodyDestroy(s->floe[i].body);
+    }
+    if (s->contacts) dJointGroupDestroy(s->contacts);
+    free(s);
+}
+
+ssStatus ode_scene_create(dWorldID world, dSpaceID space, ssOdeSub *sub, const ssScenario *sc,
+                          const ssWorldFrame *frame, OdeScene **out, ssError *err)
+{
+    *out = NULL;
+    if (!SS_SCENARIO_HAS_BODIES(sc)) return SS_OK;
+    OdeScene *s = calloc(1, sizeof *s);
+    if (!s) return ss_error_set(err, SS_ERR_NOMEM, "bodies", "out of memory creating the scene bodies");
+    s->world = world;
+    s->space = space;
+    s->sub = sub;
+    s->sc = sc;
+    s->def = ss_ode_default_def();
+    s->g = sc->env.gravity;
+    ssStatus st = ss_frame_map_init(&s->map, frame, sc->env.sea_level_z, err);
+    if (st != SS_OK) goto fail;
+    const double down_ned[3] = {0, 0, -1};
+    ss_frame_vec_from_ned(&s->map, down_ned, s->up);
+    s->contacts = dJointGroupCreate(0);
+    /* floes */
+    const ssFloesDef *fd = &sc->scene.floes;
+    for (int i = 0; i < fd->count; i++) {
+        Floe *f = &s->floe[i];
+        double c[3], ce[3];
+        for (int k = 0; k < 3; k++) c[k] = fd->first[k] + i * fd->spacing[k];
+        if (fd->afloat) c[2] = sc->env.sea_level_z + (fd->density / sc->env.water_density - 0.5) * fd->size[2];
+        ss_frame_pos_from_ned(&s->map, c, ce);
+        for (int j = 0; j < 3; j++) { /* level floe: body axes = world axes; NED edges -> engine axes */
+            f->L[j] = 0.0;
+            for (int k = 0; k < 3; k++) f->L[j] += fabs(s->map.C[k][j]) * fd->size[k];
+        }
+        f->mass = fd->density * fd->size[0] * fd->size[1] * fd->size[2];
+        f->body = dBodyCreate(world);
+        dMass m;
+        dMassSetBoxTotal(&m, f->mass, f->L[0], f->L[1], f->L[2]);
+        dBodySetMass(f->body, &m);
+        for (int k = 0; k < 3; k++) f->I[k] = m.I[k * 4 + k];
+        dBodySetPosition(f->body, ce[0], ce[1], ce[2]);
+        dBodySetGravityMode(f->body, 0);
+        f->geom = dCreateBox(space, f->L[0], f->L[1], f->L[2]);
+        dGeomSetBody(f->geom, f->body);
+        ssFloaterDef d = floater_def(sc, fd->grid);
+        for (int k = 0; k < 3; k++) d.size[k] = f->L[k];
+        d.drag_cd = fd->drag_cd;
+        d.linear_damping = fd->linear_damping;
+        d.angular_damping = fd->angular_damping;
+        f->fl = ss_ode_floater_create(f->body, &d, frame, err);
+        s->n = i + 1;
+        if (!f->fl) {
+            st = err ? err->status : SS_ERR_INVALID;
+            goto fail;
+        }
+        f->E0 = floe_energy(s, f, NULL, f->start);
+        f->st.finite = 1;
+    }
+    /* buoy */
+    const ssBuoyDef *bd = &sc->scene.buoy;
+    if (bd->enabled) {
+        double hp[3], bp[3];
+        ss_ode_sub_hull_point(sub, bd->hull_point, hp, NULL);
+        for (int k = 0; k < 3; k++) bp[k] = hp[k] + bd->tether_length * s->up[k];
+        s->buoy_mass = bd->mass;
+        s->buoy = dBodyCreate(world);
+        dMass m;
+        dMassSetSphereTotal(&m, bd->mass, bd->radius);
+        dBodySetMass(s->buoy, &m);
+        dBodySetPosition(s->buoy, bp[0], bp[1], bp[2]);
+        dBodySetGravityMode(s->buoy, 0);
+        s->buoy_geom = dCreateSphere(space, bd->radius);
+        dGeomSetBody(s->buoy_geom, s->buoy);
+        ssFloaterDef d = floater_def(sc, bd->grid);
+        d.shape = SS_FLOATER_SPHERE;
+        d.radius = bd->radius;
+        s->buoy_fl = ss_ode_floater_create(s->buoy, &d, frame, err);
+        if (!s->buoy_fl) {
+            st = err ? err->status : SS_ERR_INVALID;
+            goto fail;
+        }
+        s->joint = dJointCreateBall(world, 0);
+        dJointAttach(s->joint, ss_ode_sub_body(sub), s->buoy);
+        dJointSetFeedback(s->joint, &s->joint_fb);
+        st = ss_ode_sub_attach_joint(sub, s->joint, bd->hull_point, err);
+        if (st != SS_OK) goto fail;
+        s->has_buoy = 1;
+    }
+    s->st.n_floes = s->n;
+    s->st.has_buoy = s->has_buoy;
+    *out = s;
+    return SS_OK;
+fail:
+    ode_scene_destroy(s);
+    return st;
+}
+
+static void add_weight(const OdeScene *s, dBodyID b, double m)
+{
+    const double w = m * s->g;
+    dBodyAddForce(b, -w * s->up[0], -w * s->up[1], -w * s->up[2]);
+}
+
+ssStatus ode_scene_prestep(OdeScene *s, double dt, ssError *err)
+{
+    for (int i = 0; i < s->n; i++) {
+        ssStatus st = ss_ode_floater_prestep(s->floe[i].fl, dt, err);
+        if (st != SS_OK) return st;
+        add_weight(s, s->floe[i].body, s->floe[i].mass);
+    }
+    if (s->has_buoy) {
+        ssStatus st = ss_ode_floater_prestep(s->buoy_fl, dt, err);
+        if (st != SS_OK) return st;
+        add_weight(s, s->buoy, s->buoy_mass);
+        /* the sub's prestep has pushed the mass (and re-anchored): the hull-side anchor must sit
+           on its hull point */
+        double hp[3];
+        dVector3 a1;
+        ss_ode_sub_hull_point(s->sub, s->sc->scene.buoy.hull_point, hp, NULL);
+        dJointGetBallAnchor(s->joint, a1);
+        const double d[3] = {a1[0] - hp[0], a1[1] - hp[1], a1[2] - hp[2]};
+        s->st.buoy_anchor_error_max = fmax(s->st.buoy_anchor_error_max, sqrt(dot3(d, d)));
+    }
+    return SS_OK;
+}
+
+static double body_mass_of(const OdeScene *s, dBodyID b)
+{
+    if (!b) return INFINITY;
+    if (b == ss_ode_sub_body(s->sub)) {
+        ssOdeApplied a;
+        ss_ode_sub_applied(s->sub, &a);
+        return a.split.engine_mass;
+    }
+    dMass m;
+    dBodyGetMass(b, &m);
+    return m.mass;
+}
+
+int ode_scene_near(OdeScene *s, dGeomID g1, dGeomID g2, dJointGroupID group, double dt)
+{
+    (void)group;
+    const int f1 = floe_of_geom(s, g1), f2 = floe_of_geom(s, g2);
+    const int is_b1 = s->has_buoy && g1 == s->buoy_geom, is_b2 = s->has_buoy && g2 == s->buoy_geom;
+    if (f1 < 0 && f2 < 0 && !is_b1 && !is_b2) return 0;
+    dBodyID b1 = dGeomGetBody(g1), b2 = dGeomGetBody(g2);
+    if (b1 && b2 && dAreConnected(b1, b2)) return 1; /* the buoy and the hull: the tether */
+    dContact c[SCENE_MAX_CONTACTS];
+    memset(c, 0, sizeof c);
+    const int n = dCollide(g1, g2, SCENE_MAX_CONTACTS, &c[0].geom, sizeof(dContact));
+    if (n <= 0) return 1;
+    const double m1 = body_mass_of(s, b1), m2 = body_mass_of(s, b2);
+    const double M = isinf(m1) ? m2 : isinf(m2) ? m1 : m1 * m2 / (m1 + m2);
+    const double om = 2.0 * 3.14159265358979323846 / s->def.contact_period;
+    const double kp = M * om * om, kd = 2.0 * s->def.contact_damping_ratio * sqrt(kp * M);
+    const dBodyID hull = ss_ode_sub_body(s->sub);
+    const int hull_floe = (b1 == hull && f2 >= 0) ? f2 : (b2 == hull && f1 >= 0) ? f1 : -1;
+    for (int i = 0; i < n && s->n_joints < SCENE_MAX_JOINTS; i++) {
+        c[i].surface.mode = dContactSoftERP | dContactSoftCFM | dContactApprox1;
+        c[i].surface.mu = s->def.contact_mu;
+        c[i].surface.soft_erp = dt * kp / (dt * kp + kd);
+        c[i].surface.soft_cfm = (double)n / (dt * kp + kd);
+        dJointID j = dJointCreateContact(s->world, s->contacts, &c[i]);
+        dJointAttach(j, b1, b2);
+        dJointSetFeedback(j, &s->fb[s->n_joints]);
+        s->fb_floe[s->n_joints] = hull_floe;
+        s->fb_floe_is2[s->n_joints] = b2 != hull;
+        s->n_joints++;
+    }
+    return 1;
+}
+
+void ode_scene_after_step(OdeScene *s, double dt)
+{
+    /* the hull's work on the floes: contact force and torque on the floe times its velocity */
+    for (int k = 0; k < s->n_joints; k++) {
+        const int i = s->fb_floe[k];
+        if (i < 0) continue;
+        const dReal *F = s->fb_floe_is2[k] ? s->fb[k].f2 : s->fb[k].f1;
+        const dReal *T = s->fb_floe_is2[k] ? s->fb[k].t2 : s->fb[k].t1;
+        const dReal *v = dBodyGetLinearVel(s->floe[i].body), *w = dBodyGetAngularVel(s->floe[i].body);
+        s->hull_work += dt * (F[0] * v[0] + F[1] * v[1] + F[2] * v[2] + T[0] * w[0] + T[1] * w[1] + T[2] * w[2]);
+    }
+    dJointGroupEmpty(s->contacts);
+    s->n_joints = 0;
+    /* floes: the buoyancy's work, energies, speeds */
+    double gain = 0.0;
+    for (int i = 0; i < s->n; i++) {
+        Floe *f = &s->floe[i];
+        ssFloaterLoads L;
+        ssFloaterPose ps;
+        ss_ode_floater_last(f->fl, &L);
+        if (ss_ode_floater_pose(f->fl, &ps, NULL) != SS_OK) {
+            f->st.finite = 0;
+            continue;
+        }
+        double r[3] = {L.cb_world[0] - ps.position[0], L.cb_world[1] - ps.position[1], L.cb_world[2] - ps.position[2]}, Mb[3];
+        cross3(r, L.buoyancy, Mb);
+        f->Ub -= dt * (dot3(L.buoyancy, ps.velocity) + dot3(Mb, ps.omega));
+        double speed, pos[3];
+        const double E = floe_energy(s, f, &speed, pos);
+        const double ke = kinetic(f->body, f->mass, f->I);
+        f->st.max_speed = fmax(f->st.max_speed, speed);
+        f->st.max_kinetic_energy = fmax(f->st.max_kinetic_energy, ke);
+        f->st.final_kinetic_energy = ke;
+        f->st.max_energy = fmax(f->st.max_energy, E - f->E0);
+        gain += E - f->E0;
+        double lowest = ps.position[2];
+        for (int j = 0; j < 3; j++) lowest += 0.5 * fabs(ps.R[2][j]) * f->L[j];
+        f->st.final_draft = lowest - s->sc->env.sea_level_z;
+        f->st.final_fraction = L.fraction;
+        memcpy(f->st.final_position, pos, sizeof pos);
+        f->st.displacement = hypot(pos[0] - f->start[0], pos[1] - f->start[1]);
+        if (!isfinite(E)) f->st.finite = 0;
+    }
+    s->st.floes_energy_gain_max = fmax(s->st.floes_energy_gain_max, gain);
+    s->st.energy_excess_max = fmax(s->st.energy_excess_max, gain - s->hull_work);
+    s->st.hull_work = s->hull_work;
+    /* hull speed */
+    const dReal *hv = dBodyGetLinearVel(ss_ode_sub_body(s->sub));
+    s->st.hull_max_speed = fmax(s->st.hull_max_speed, sqrt(hv[0] * hv[0] + hv[1] * hv[1] + hv[2] * hv[2]));
+    /* buoy */
+    if (s->has_buoy) {
+        dVector3 a1, a2;
+        dJointGetBallAnchor(s->joint, a1);
+        dJointGetBallAnchor2(s->joint, a2);
+        const double d[3] = {a1[0] - a2[0], a1[1] - a2[1], a1[2] - a2[2]};
+        s->st.buoy_joint_error_max = fmax(s->st.buoy_joint_error_max, sqrt(dot3(d, d)));
+        const dReal *F = s->joint_fb.f1;
+        s->st.buoy_tension_max = fmax(s->st.buoy_tension_max, sqrt(F[0] * F[0] + F[1] * F[1] + F[2] * F[2]));
+        ssFloaterPose ps;
+        if (ss_ode_floater_pose(s->buoy_fl, &ps, NULL) == SS_OK) {
+            s->st.buoy_final_depth = ps.position[2] - s->sc->env.sea_level_z;
+            s->st.buoy_max_speed = fmax(s->st.buoy_max_speed, sqrt(dot3(ps.velocity, ps.velocity)));
+        }
+    }
+}
+
+void ode_scene_stats(const OdeScene *s, ssSceneStats *out)
+{
+    memset(out, 0, sizeof *out);
+    if (!s) return;
+    *out = s->st;
+    for (int i = 0; i < s->n; i++) out->floes[i] = s->floe[i].st;
+}

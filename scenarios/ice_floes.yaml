@@ -1,0 +1,96 @@
+# Scene scenario (issue 6): the BB2 1/20 emergency rise of bb2_emergency_rise.yaml among a row
+# of floating ice floes. The boat rises nose-up under the middle floe at ~16 m north, lifts it
+# and shoves it aside; the floes float at their analytic draft rho_ice/rho_water x height before
+# and after. The floes are floaters (docs/scenes.md): buoyancy of their volume cells below the
+# sea plane at the submerged centroid, simple drag. Run with --engine ode or --engine bullet
+# (the reference integrator has no contact and refuses scene bodies).
+# Every key not given here takes the default listed in docs/scenario-format.md.
+format: subsim-scenario/1
+name: ice_floes
+description: BB2 1/20 emergency rise among floating ice floes; it surfaces under one and pushes it aside
+
+environment:
+  water_density_kgm3: 1025          # sea water
+  gravity_mps2: 9.81
+
+boat:
+  hull:
+    length_m: 3.51                  # BB2 70.2 m at 1/20 (physics.md §5)
+    diameter_m: 0.48                # pressure hull 9.6 m at 1/20
+    nose_length_m: 0.5              # elliptical bow (representative)
+    tail_length_m: 1.0              # parabolic tail cone (representative; with the casing and
+    tail_exponent: 2                #   sail the displaced volume is 0.556 m^3 = 570 kg, §5)
+    casing_top_m: 0.29              # deck 0.53 m above the keel = 0.29 m above the axis (§5)
+    sail:
+      span_m: 0.28                  # sail top 0.81 m above the keel (§5)
+      chord_m: 0.35                 # representative (7 m at full scale)
+  trim:
+    enabled: true                   # dry mass and CG derived: neutral with full tanks, CG
+    bg_m: 0.02                      #   straight below the CB by BG = 0.02 m (0.4 m full scale)
+    gyradius_m: [0.158, 0.876, 0.876]   # kxx, kyy = kzz ~ 0.25 L: with the tanks below these
+                                        # give the tanks 4.1 % of Ixx and 7.8 % of Iyy, Izz
+                                        # (the paper's Table 6 in prose: 4.1 % and 7.9 %)
+  tanks:
+    # two main ballast tanks: horizontal cylinders (the paper's Eq. 1 shape), 24.5 kg of sea
+    # water each, on the centreline 6 cm below the axis, as far fore and aft in the parallel
+    # middle body as the hull allows (representative: the paper's Table 5 is not in the text)
+    - name: tank1
+      shape: cylinder
+      radius_m: 0.13
+      length_m: 0.45
+      axis: x
+      grid: [20, 40, 40]            # 22 x 6.5 x 6.5 mm cells: CM within ~0.05 % of the exact
+                                    #   evaluator; the paper's 50x100x100 costs 3x more
+                                    #   (--set boat.tanks[0].grid=[50,100,100])
+      position_m: [0.95, 0, 0.06]   # forward
+      initial_fill: 1
+      schedule: {t_start_s: 0, t_end_s: 4, mass_end_kg: 0, profile: linear}   # paper 3.3.1
+    - name: tank2
+      shape: cylinder
+      radius_m: 0.13
+      length_m: 0.45
+      axis: x
+      grid: [20, 40, 40]
+      position_m: [-0.70, 0, 0.06]  # aft
+      initial_fill: 1
+      schedule: {t_start_s: 4, t_end_s: 8, mass_end_kg: 0, profile: linear}   # paper 3.3.1
+  propeller:
+    enabled: true
+    target_speed_mps: 1.0           # paper 3.3.2: 1 m/s model scale (8.7 kn full scale)
+    max_thrust_n: 60                # ~5x the 11 N resistance at 1 m/s (representative)
+    kp_n_per_mps: 200               # speed error decays in ~3 s
+    ki_n_per_m: 100
+    torque_ratio_m: 0.02            # shaft torque reaction, K_Q/K_T ~ 0.13 x 0.15 m propeller
+  hydro:
+    model: karasuno                 # ideal fluid + lift + induced drag + cross-flow + friction
+    crossflow_cd: 0.8               # sub-critical circular cylinder (physics.md §4: 0.6-1.2)
+
+blow:
+  mode: schedule
+
+initial:
+  position_m: [0, 0, 10]            # 10 m model depth (200 m full scale; representative)
+  attitude_deg: [0, 0, 0]           # straight and level
+  velocity_mps: [1, 0, 0]
+  rates_degps: [0, 0, 0]
+
+run:
+  duration_s: 30
+  dt_s: 0.001
+  integrator: rk4                   # the paper's integrator
+  output_dt_s: 0.01
+  condition: 3                      # weight + positional + own inertia (paper Eq. 11)
+
+stop:
+  on_surface: false                 # keep going: the boat lifts and shoves the floe
+  surfaced_depth_m: 0.24
+
+bodies:
+  floes:
+    count: 5                        # a row of five floes across the boat's track
+    size_m: [1.2, 1.2, 0.3]         # 1.2 m x 1.2 m x 0.3 m (24 m x 24 m x 6 m full scale),
+    density_kgm3: 917               #   396 kg each (sea ice), draft 0.268 m
+    first_position_m: [15.5, -4, 0] # the boat surfaces at x ~ 16.5 m (bb2_emergency_rise)
+    spacing_m: [0, 2, 0]            # 0.8 m gaps; floe 2 sits on the track (y = 0)
+    afloat: true                    # start level, at rest, at the analytic draft
+    grid: 16
