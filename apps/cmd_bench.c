@@ -3,6 +3,7 @@
 #include "cli_util.h"
 
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "bench.h"
@@ -10,6 +11,7 @@
 static const char *BENCH_HELP =
     "usage: subsim bench tank [--grid NX,NY,NZ] [--no-scaling] [--json]\n"
     "       subsim bench scenario SCENARIO.yaml [--engine ref|ode|bullet] [--json]\n"
+    "       subsim bench scene [--engine ode|bullet] [--duration S] [--json]\n"
     "\n"
     "tank   times the fast cell evaluator (warm and cold start), the paper's sort method and the\n"
     "       exact evaluators in one run at the grid (default 50,100,100, the paper's), then the\n"
@@ -18,7 +20,11 @@ static const char *BENCH_HELP =
     "       Progress goes to stderr when it is a terminal.\n"
     "scenario  wall time and real-time factor of the reference integrator on the scenario at its\n"
     "       own tank grids and at the paper's 50x100x100, to surfacing and over the full duration\n"
-    "       (target: >= 50x real time at the scenario's grid).\n";
+    "       (target: >= 50x real time at the scenario's grid).\n"
+    "scene  16 submarines (the default boat, default grids) and 32 floating ice floes in ONE engine\n"
+    "       world (default --engine ode), dt = 1 ms, for --duration simulated seconds (default 20:\n"
+    "       every boat surfaces under a floe): real-time factor (target >= 5x) and the time in the\n"
+    "       subs' adapter, the load path, the floaters and the engine (docs/scenes.md).\n";
 
 int cmd_bench(int argc, char **argv)
 {
@@ -58,6 +64,25 @@ int cmd_bench(int argc, char **argv)
         }
         if (!path) return cli_usage_error("bench scenario", "missing SCENARIO.yaml");
         return ss_bench_scenario(path, engine, json);
+    }
+    if (!strcmp(argv[1], "scene")) {
+        int json = 0;
+        const char *engine = "ode";
+        double duration = 20.0;
+        for (int i = 2; i < argc; i++) {
+            if (!strcmp(argv[i], "--json")) json = 1;
+            else if (!strcmp(argv[i], "--engine")) {
+                if (i + 1 >= argc) return cli_usage_error("bench scene", "--engine needs ode or bullet");
+                engine = argv[++i];
+            } else if (!strcmp(argv[i], "--duration")) {
+                char *end = NULL;
+                if (i + 1 >= argc) return cli_usage_error("bench scene", "--duration needs seconds");
+                duration = strtod(argv[++i], &end);
+                if (!end || *end || !(duration > 0.0 && duration <= 3600.0))
+                    return cli_usage_error("bench scene", "--duration '%s': expected seconds in (0, 3600]", argv[i]);
+            } else return cli_usage_error("bench scene", "unknown option '%s' (see subsim bench --help)", argv[i]);
+        }
+        return ss_bench_scene(engine, duration, json);
     }
     return cli_usage_error("bench", "unknown benchmark '%s' (see subsim bench --help)", argv[1]);
 }

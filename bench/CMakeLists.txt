@@ -1,9 +1,18 @@
 # Benchmarks: the code behind `subsim bench ...` (machine-readable JSON), and a `bench` target
 # that writes the results into the build tree: build/bench/*.json.
 pkg_check_modules(JANSSON REQUIRED IMPORTED_TARGET jansson)
-add_library(subsim_bench STATIC bench_tank.c bench_scenario.c)
+add_library(subsim_bench STATIC bench_tank.c bench_scenario.c bench_scene.c)
 target_include_directories(subsim_bench PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} PRIVATE ${PROJECT_SOURCE_DIR}/apps)
 target_link_libraries(subsim_bench PUBLIC subsim::common subsim::io PkgConfig::JANSSON)
+# the scene benchmark drives the adapters directly
+if(TARGET subsim::ode)
+  target_link_libraries(subsim_bench PUBLIC subsim::ode)
+  target_compile_definitions(subsim_bench PRIVATE SUBSIM_HAVE_ODE=1)
+endif()
+if(TARGET subsim::bullet)
+  target_link_libraries(subsim_bench PUBLIC subsim::bullet)
+  target_compile_definitions(subsim_bench PRIVATE SUBSIM_HAVE_BULLET=1)
+endif()
 
 add_custom_target(bench
   COMMAND $<TARGET_FILE:subsim> bench tank --json > ${CMAKE_CURRENT_BINARY_DIR}/tank.json
@@ -18,6 +27,8 @@ add_custom_target(bench
 add_custom_target(bench_engines
   COMMAND $<TARGET_FILE:subsim> bench scenario ${PROJECT_SOURCE_DIR}/scenarios/bb2_emergency_rise.yaml --engine ode --json > ${CMAKE_CURRENT_BINARY_DIR}/scenario_bb2_emergency_rise_ode.json
   COMMAND $<TARGET_FILE:subsim> bench scenario ${PROJECT_SOURCE_DIR}/scenarios/bb2_emergency_rise.yaml --engine bullet --json > ${CMAKE_CURRENT_BINARY_DIR}/scenario_bb2_emergency_rise_bullet.json
+  COMMAND $<TARGET_FILE:subsim> bench scene --engine ode --json > ${CMAKE_CURRENT_BINARY_DIR}/scene_ode.json
+  COMMAND $<TARGET_FILE:subsim> bench scene --engine bullet --json > ${CMAKE_CURRENT_BINARY_DIR}/scene_bullet.json
   DEPENDS subsim
   USES_TERMINAL
   COMMENT "Benchmarking the ODE and Bullet adapters (needs both built)")

@@ -10,4 +10,8 @@ int ss_bench_tank(const int grid[3], int scaling, int json);
  * and at the paper's, to surfacing and over the full duration. */
 int ss_bench_scenario(const char *path, const char *engine, int json);
 
+/* 16 submarines and 32 ice floes in one engine world ("ode", "bullet"), dt = 1 ms, default grids,
+ * for `duration` simulated seconds: real-time factor (target >= 5x) and the time per part. */
+int ss_bench_scene(const char *engine, double duration, int json);
+
 #endif

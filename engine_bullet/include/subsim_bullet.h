@@ -288,6 +288,8 @@ ssStatus ss_bullet_floater_pose(const ssBulletFloater *f, ssFloaterPose *out, ss
 ssStatus ss_bullet_floater_error(const ssBulletFloater *f, ssError *err);
 /** The floater model (owned by the floater). */
 const ssFloater *ss_bullet_floater_model(const ssBulletFloater *f);
+/** Wall time spent in this floater's substep work so far, s (steady clock; for benchmarks). */
+double ss_bullet_floater_time(const ssBulletFloater *f);
 
 #ifdef __cplusplus
 }

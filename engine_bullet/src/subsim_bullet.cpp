@@ -905,6 +905,7 @@ struct ssBulletFloater {
     ssFloaterLoads last;
     ssStatus err_status;
     ssError err;
+    double time; /* wall time in floater_apply, s */
 };
 
 static ssStatus floater_pose(const ssBulletFloater *f, ssFloaterPose *ps, ssError *err)
@@ -937,7 +938,15 @@ static void floater_begin(ssBulletFloater *f)
     f->body->applyGravity();
 }
 
+static void floater_apply_timed(ssBulletFloater *f);
 static void floater_apply(ssBulletFloater *f)
+{
+    auto t0 = std::chrono::steady_clock::now();
+    floater_apply_timed(f);
+    f->time += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+static void floater_apply_timed(ssBulletFloater *f)
 {
     if (f->err_status != SS_OK) return;
     ssFloaterPose ps;
@@ -1120,6 +1129,7 @@ extern "C" ssBulletFloater *ss_bullet_floater_create(void *world, void *body, co
     f->body = b;
     f->disp = nullptr;
     f->err_status = SS_OK;
+    f->time = 0.0;
     std::memset(&f->last, 0, sizeof f->last);
     ssWorldFrame wf = frame ? *frame : ss_default_world_frame();
     if (ss_frame_map_init(&f->map, &wf, def->sea_z, err) != SS_OK || !(f->model = ss_floater_create(def, err))) {
@@ -1270,3 +1280,5 @@ extern "C" int ss_bullet_world_joint_state(const ssBulletWorld *w, int index, do
     if (force_a) put3(w->feedback[static_cast<size_t>(index)]->m_appliedForceBodyA, force_a);
     return 0;
 }
+
+extern "C" double ss_bullet_floater_time(const ssBulletFloater *f) { return f ? f->time : 0.0; }
