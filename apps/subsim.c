@@ -23,7 +23,7 @@ static const char *MAIN_HELP =
     "  demo     validation demos: 'demo tanks' prints the seed paper's cube and cylinder checks\n"
     "           next to the analytic values; 'demo convergence' prints the grid study (Table 4)\n"
     "  bench    benchmarks with machine-readable output: 'bench tank [--grid NX,NY,NZ] [--json]',\n"
-    "           'bench scenario FILE [--json]'\n"
+    "           'bench scenario FILE [--json]', 'bench scene [--engine ode|bullet] [--json]'\n"
     "\n"
     "Units are SI (m, kg, s); angles are degrees at this interface. Frames: NED world, FRD body\n"
     "and tank axes (z down). Exit codes: 0 success, 2 bad input or usage, 1 other failure.\n"
