@@ -197,8 +197,8 @@ typedef struct ssBuoyDef {
 
 /** The scene around the boat. Default: nothing. */
 typedef struct ssSceneDef {
-    ssFloesDef floes;
-    ssBuoyDef buoy;
+    ssFloesDef floes;            /**< a row of box ice floes (default: none) */
+    ssBuoyDef buoy;              /**< a tethered buoy (default: none) */
 } ssSceneDef;
 
 /** 1 if the scenario has scene bodies (engine runners only). */
@@ -221,8 +221,8 @@ typedef struct ssFloeStats {
 
 /** Scene results (floes, buoy) of an engine run. */
 typedef struct ssSceneStats {
-    int n_floes;
-    ssFloeStats floes[SS_MAX_FLOES];
+    int n_floes;                 /**< floes in the run (entries of floes[] in use) */
+    ssFloeStats floes[SS_MAX_FLOES]; /**< per floe, in scenario order */
     double hull_max_speed;       /**< largest speed of O over the run, m/s */
     double hull_work;            /**< work done by the hull's contact forces on the floes
                                       (integral of F . v + T . omega over the run), J; -1 when
@@ -233,7 +233,7 @@ typedef struct ssSceneStats {
     double energy_excess_max;    /**< largest (total floe energy gain - hull work so far) over
                                       the run, J: <= 0 up to integration error when the scene
                                       creates no energy (drag and inelastic contact remove it) */
-    int has_buoy;
+    int has_buoy;                /**< 1 if the run has a buoy (the buoy_* fields are valid) */
     double buoy_joint_error_max; /**< largest distance between the joint's two anchors, m */
     double buoy_anchor_error_max;/**< largest distance of the hull-side anchor from its hull
                                       point after a mass push, m (the re-anchoring) */
