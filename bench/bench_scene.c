@@ -43,6 +43,7 @@ typedef struct SceneResult {
     double sim, wall, adapter, model, floaters, collide, step;
     long steps;
     int surfaced;
+    double min_depth_mean;   /* mean over the subs of the shallowest depth of O reached, m */
     double max_floe_speed;
     int finite;
 } SceneResult;
@@ -154,6 +155,8 @@ static int bench_ode(const ssModel *m, const ssScenario *sc, double duration, Sc
         if (!(fl[j] = ss_ode_floater_create(floe[j], &d, &wf, &err))) rc = 1;
     }
     const long n = (long)ceil(duration / DT - 1e-9);
+    double min_depth[N_SUBS];
+    for (int k = 0; k < N_SUBS; k++) min_depth[k] = INFINITY;
     double t0 = now_s();
     long i = 0;
     for (; i < n && !rc; i++) {
@@ -176,6 +179,11 @@ static int bench_ode(const ssModel *m, const ssScenario *sc, double duration, Sc
             const dReal *v = dBodyGetLinearVel(floe[j]);
             r->max_floe_speed = fmax(r->max_floe_speed, sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]));
         }
+        if (i % 100 == 99)
+            for (int k = 0; k < N_SUBS; k++) {
+                double x[SS_MAX_STATE];
+                if (ss_ode_sub_state(c.subs[k], x, NULL) == SS_OK) min_depth[k] = fmin(min_depth[k], x[2]);
+            }
     }
     r->wall = now_s() - t0;
     r->steps = i;
@@ -189,6 +197,7 @@ static int bench_ode(const ssModel *m, const ssScenario *sc, double duration, Sc
         r->model += st.model_time;
         double x[SS_MAX_STATE];
         if (ss_ode_sub_state(c.subs[k], x, NULL) == SS_OK && x[2] <= sc->run.surfaced_depth) r->surfaced++;
+        r->min_depth_mean += min_depth[k] / N_SUBS;
     }
     if (rc) snprintf(msg, mn, "%s", err.message);
     for (int j = 0; j < N_FLOES; j++) ss_ode_floater_destroy(fl[j]);
@@ -243,11 +252,18 @@ static int bench_bullet(const ssModel *m, const ssScenario *sc, double duration,
         if (!(fl[j] = ss_bullet_floater_create(ss_bullet_world_handle(w), floe[j], &d, &wf, &err))) rc = 1;
     }
     const long n = (long)ceil(duration / DT - 1e-9);
+    double min_depth[N_SUBS];
+    for (int k = 0; k < N_SUBS; k++) min_depth[k] = INFINITY;
     double t0 = now_s();
     long i = 0;
     for (; i < n && !rc; i++) {
         double a = now_s();
         ss_bullet_world_step(w, DT, 1, DT);
+        if (i % 100 == 99)
+            for (int k = 0; k < N_SUBS; k++) {
+                double x[SS_MAX_STATE];
+                if (ss_bullet_sub_state(subs[k], x, NULL) == SS_OK) min_depth[k] = fmin(min_depth[k], x[2]);
+            }
         r->step += now_s() - a;
         for (int k = 0; k < N_SUBS && !rc; k++)
             if (ss_bullet_sub_error(subs[k], &err) != SS_OK) rc = 1;
@@ -271,6 +287,7 @@ static int bench_bullet(const ssModel *m, const ssScenario *sc, double duration,
         r->model += st.model_time;
         double x[SS_MAX_STATE];
         if (ss_bullet_sub_state(subs[k], x, NULL) == SS_OK && x[2] <= sc->run.surfaced_depth) r->surfaced++;
+        r->min_depth_mean += min_depth[k] / N_SUBS;
     }
     for (int j = 0; j < N_FLOES; j++) r->floaters += ss_bullet_floater_time(fl[j]);
     /* inside stepSimulation: subs and floaters, the rest is Bullet's collision + solver */
@@ -343,6 +360,7 @@ int ss_bench_scene(const char *engine, double duration, int json)
         json_object_set_new(p, strcmp(engine, "ode") ? "engine_collision_and_solver_s" : "world_step_s", json_real(r.step));
         json_object_set_new(o, "parts", p);
         json_object_set_new(o, "subs_surfaced", json_integer(r.surfaced));
+        json_object_set_new(o, "subs_min_depth_mean_m", num_or_null(r.min_depth_mean));
         json_object_set_new(o, "max_floe_speed_mps", json_real(r.max_floe_speed));
         json_object_set_new(o, "grids", json_pack("{s:[i,i,i],s:[i,i,i],s:[i,i,i]}", "hull", sc.boat.hull.grid[0],
                                                   sc.boat.hull.grid[1], sc.boat.hull.grid[2], "tank",
@@ -359,6 +377,7 @@ int ss_bench_scene(const char *engine, double duration, int json)
     printf("  subs' adapter %.3f s (load path %.3f s), floaters %.3f s, ", r.adapter, r.model, r.floaters);
     if (isfinite(r.collide)) printf("collision %.3f s, world step %.3f s\n", r.collide, r.step);
     else printf("Bullet collision + solver %.3f s\n", r.step);
-    printf("  %d of %d subs surfaced; fastest floe %.3f m/s\n", r.surfaced, N_SUBS, r.max_floe_speed);
+    printf("  %d of %d subs surfaced (O within a hull radius of the sea; mean shallowest depth %.2f m: the floes "
+           "hold them); fastest floe %.3f m/s\n", r.surfaced, N_SUBS, r.min_depth_mean, r.max_floe_speed);
     return 0;
 }

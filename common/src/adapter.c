@@ -141,6 +141,13 @@ void ss_frame_quat_from_ned(const ssFrameMap *map, const double qn[4], double qe
     quat_normalise(qe);
 }
 
+void ss_frame_rot_body_to_ned(const ssFrameMap *map, const double Re[3][3], double Rn[3][3])
+{
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++)
+            Rn[i][j] = map->C[i][0] * Re[0][j] + map->C[i][1] * Re[1][j] + map->C[i][2] * Re[2][j];
+}
+
 void ss_frame_tensor_from_frd(const ssFrameMap *map, const double I[3][3], double out[3][3])
 {
     double t[3][3], Ct[3][3];

@@ -917,12 +917,13 @@ static ssStatus floater_pose(const ssBulletFloater *f, ssFloaterPose *ps, ssErro
     ss_frame_vec_to_ned(&f->map, ve, ps->velocity);
     ss_frame_vec_to_ned(&f->map, we, ps->omega);
     const btMatrix3x3 &B = T.getBasis();
+    double Re[3][3];
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++) Re[i][j] = B[i][j];
+    ss_frame_rot_body_to_ned(&f->map, Re, ps->R); /* body axes stay Bullet's (COM, principal) */
     int ok = 1;
     for (int i = 0; i < 3; i++) {
-        for (int j = 0; j < 3; j++) {
-            ps->R[i][j] = f->map.C[i][0] * B[0][j] + f->map.C[i][1] * B[1][j] + f->map.C[i][2] * B[2][j];
-            ok = ok && std::isfinite(ps->R[i][j]);
-        }
+        for (int j = 0; j < 3; j++) ok = ok && std::isfinite(ps->R[i][j]);
         ok = ok && std::isfinite(ps->position[i]) && std::isfinite(ps->velocity[i]) && std::isfinite(ps->omega[i]);
     }
     if (!ok)

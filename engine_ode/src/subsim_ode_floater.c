@@ -156,9 +156,10 @@ ssStatus ss_ode_floater_pose(const ssOdeFloater *f, ssFloaterPose *ps, ssError *
     ss_frame_pos_to_ned(&f->map, xe, ps->position);
     ss_frame_vec_to_ned(&f->map, ve, ps->velocity);
     ss_frame_vec_to_ned(&f->map, we, ps->omega);
-    for (int i = 0; i < 3; i++) /* R_NED = C R_body (body axes stay the engine's) */
-        for (int j = 0; j < 3; j++)
-            ps->R[i][j] = f->map.C[i][0] * R[0 * 4 + j] + f->map.C[i][1] * R[1 * 4 + j] + f->map.C[i][2] * R[2 * 4 + j];
+    double Re[3][3];
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++) Re[i][j] = R[i * 4 + j];
+    ss_frame_rot_body_to_ned(&f->map, SS_CONST_M3(Re), ps->R); /* body axes stay the engine's */
     for (int i = 0; i < 3; i++) {
         int ok = isfinite(ps->position[i]) && isfinite(ps->velocity[i]) && isfinite(ps->omega[i]);
         for (int j = 0; j < 3; j++) ok = ok && isfinite(ps->R[i][j]);

@@ -128,6 +128,12 @@ void ss_frame_pos_from_ned(const ssFrameMap *map, const double p_ned[3], double 
  *  subsim (FRD -> NED). Unit in, unit out; out may not alias in. */
 void ss_frame_quat_to_ned(const ssFrameMap *map, const double q_engine[4], double q_ned[4]);
 void ss_frame_quat_from_ned(const ssFrameMap *map, const double q_ned[4], double q_engine[4]);
+/** The rotation of a body whose axes stay the ENGINE's body axes (a user's body: an ice floe, a
+ *  buoy), from engine body axes -> engine world to engine body axes -> NED: R_ned = C R_engine
+ *  (row-major; out may not alias in). For the floaters (subsim/floater.h), whose shapes are given
+ *  in the engine body's own axes. */
+void ss_frame_rot_body_to_ned(const ssFrameMap *map, const double R_engine[3][3],
+                              double R_ned[3][3]);
 /** A body tensor (inertia, kg m^2) in FRD axes -> engine body axes: C^T I C. */
 void ss_frame_tensor_from_frd(const ssFrameMap *map, const double I_frd[3][3],
                               double I_engine[3][3]);
