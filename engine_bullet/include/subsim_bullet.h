@@ -203,6 +203,12 @@ int ss_bullet_world_add_sphere(ssBulletWorld *w, double radius, double mass, con
 /** The btRigidBody* of a body added through the helper (NULL if the index is out of range); the
  *  helper owns it. */
 void *ss_bullet_world_body(const ssBulletWorld *w, int index);
+/** A static btBvhTriangleMeshShape body at `pos` (engine world, m) from n_vertices vertices
+ *  (3 doubles each, m) and n_triangles triangles (3 vertex indices each), both copied into the
+ *  helper (Bullet's triangle meshes collide as static bodies only; e.g. a pier, or a shape to
+ *  derive a floater definition from). Returns its index (>= 0), or -1 on bad arguments. */
+int ss_bullet_world_add_static_trimesh(ssBulletWorld *w, const double *vertices, int n_vertices,
+                                       const int *triangles, int n_triangles, const double pos[3]);
 /** Sets one body's own gravity (btRigidBody::setGravity, engine world m/s^2; e.g. scene bodies in
  *  a world whose gravity is 0 because the subs apply their weight themselves). Bullet resets it
  *  when the world's gravity is set again. 0, or -1 on bad arguments. */

@@ -107,6 +107,9 @@ struct ssBulletWorld {
     std::vector<btMotionState *> motion_states;
     std::vector<btTypedConstraint *> joints;       /* ss_bullet_world_add_ball_joint (scene block) */
     std::vector<btJointFeedback *> feedback;
+    std::vector<btTriangleIndexVertexArray *> meshes; /* ss_bullet_world_add_static_trimesh */
+    std::vector<std::vector<double>> mesh_v;
+    std::vector<std::vector<int>> mesh_t;
 };
 
 extern "C" ssBulletWorld *ss_bullet_world_create(const double gravity[3], ssError *err)
@@ -139,6 +142,7 @@ extern "C" void ss_bullet_world_destroy(ssBulletWorld *w)
         delete b;
     }
     for (btCollisionShape *s : w->shapes) delete s;
+    for (btTriangleIndexVertexArray *m : w->meshes) delete m;
     for (btMotionState *m : w->motion_states) delete m;
     delete w->world;
     delete w->solver;
@@ -877,6 +881,31 @@ extern "C" int ss_bullet_world_add_sphere(ssBulletWorld *w, double radius, doubl
     btRigidBody::btRigidBodyConstructionInfo ci(mass, ms, shape, inertia);
     btRigidBody *b = new btRigidBody(ci);
     w->world->addRigidBody(b);
+    w->shapes.push_back(shape);
+    w->motion_states.push_back(ms);
+    w->statics.push_back(b);
+    return static_cast<int>(w->statics.size()) - 1;
+}
+
+extern "C" int ss_bullet_world_add_static_trimesh(ssBulletWorld *w, const double *vertices, int n_vertices,
+                                                  const int *triangles, int n_triangles, const double pos[3])
+{
+    if (!w || !vertices || !triangles || !pos || n_vertices < 3 || n_triangles < 1) return -1;
+    for (int i = 0; i < 3 * n_triangles; i++)
+        if (triangles[i] < 0 || triangles[i] >= n_vertices) return -1;
+    w->mesh_v.emplace_back(vertices, vertices + 3 * n_vertices);
+    w->mesh_t.emplace_back(triangles, triangles + 3 * n_triangles);
+    btTriangleIndexVertexArray *m = new btTriangleIndexVertexArray(n_triangles, w->mesh_t.back().data(), 3 * static_cast<int>(sizeof(int)),
+                                                                   n_vertices, w->mesh_v.back().data(), 3 * static_cast<int>(sizeof(double)));
+    btBvhTriangleMeshShape *shape = new btBvhTriangleMeshShape(m, true);
+    btTransform tr;
+    tr.setIdentity();
+    tr.setOrigin(btVector3(pos[0], pos[1], pos[2]));
+    btDefaultMotionState *ms = new btDefaultMotionState(tr);
+    btRigidBody::btRigidBodyConstructionInfo ci(0.0, ms, shape);
+    btRigidBody *b = new btRigidBody(ci);
+    w->world->addRigidBody(b);
+    w->meshes.push_back(m);
     w->shapes.push_back(shape);
     w->motion_states.push_back(ms);
     w->statics.push_back(b);
