@@ -265,7 +265,9 @@ int ode_scene_near(OdeScene *s, dGeomID g1, dGeomID g2, dJointGroupID group, dou
     const int is_b1 = s->has_buoy && g1 == s->buoy_geom, is_b2 = s->has_buoy && g2 == s->buoy_geom;
     if (f1 < 0 && f2 < 0 && !is_b1 && !is_b2) return 0;
     dBodyID b1 = dGeomGetBody(g1), b2 = dGeomGetBody(g2);
-    if (b1 && b2 && dAreConnected(b1, b2)) return 1; /* the buoy and the hull: the tether */
+    /* the buoy and the hull: the tether (contact joints of this pass do not count: a hull has
+       several geoms) */
+    if (b1 && b2 && dAreConnectedExcluding(b1, b2, dJointTypeContact)) return 1;
     dContact c[SCENE_MAX_CONTACTS];
     memset(c, 0, sizeof c);
     const int n = dCollide(g1, g2, SCENE_MAX_CONTACTS, &c[0].geom, sizeof(dContact));
