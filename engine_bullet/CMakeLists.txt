@@ -12,6 +12,7 @@ message(STATUS "subsim: Bullet ${BULLET_VERSION} (float64) found - building the 
 add_library(subsim_bullet
   src/subsim_bullet.cpp
   src/bullet_runner.c
+  src/bullet_runner_scene.c
 )
 add_library(subsim::bullet ALIAS subsim_bullet)
 target_include_directories(subsim_bullet
@@ -30,6 +31,16 @@ if(SUBSIM_BUILD_TESTS)
   target_link_libraries(test_bullet PRIVATE subsim::bullet)
   add_test(NAME bullet COMMAND test_bullet)
   set_tests_properties(bullet PROPERTIES LABELS bullet TIMEOUT 600)
+  add_executable(test_bullet_floater tests/test_bullet_floater.c)
+  target_include_directories(test_bullet_floater PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+  target_link_libraries(test_bullet_floater PRIVATE subsim::bullet)
+  add_test(NAME bullet_floater COMMAND test_bullet_floater)
+  set_tests_properties(bullet_floater PROPERTIES LABELS "bullet;scene" TIMEOUT 600)
+  add_executable(test_bullet_scene tests/test_bullet_scene.c)
+  target_include_directories(test_bullet_scene PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+  target_link_libraries(test_bullet_scene PRIVATE subsim::bullet)
+  add_test(NAME bullet_scene COMMAND test_bullet_scene)   # two subs in one world; joints on the hull
+  set_tests_properties(bullet_scene PROPERTIES LABELS "bullet;scene" TIMEOUT 600)
   # the public headers compile as C (no C++ type leaks out)
   file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/bullet_headers_c.c.in
        "#include \"subsim_bullet.h\"\n#include \"subsim_bullet_runner.h\"\nint main(void) { return ss_bullet_default_def().convex_sides == 24 ? 0 : 1; }\n")

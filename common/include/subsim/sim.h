@@ -178,6 +178,98 @@ typedef struct ssContactStats {
     double final_net_buoyancy;   /**< buoyancy minus weight after the last step, N */
 } ssContactStats;
 
+/* ------------------------------------------------------------------------------------------ */
+/* Scene bodies: other floating bodies in the boat's world (engine runners only)               */
+/* ------------------------------------------------------------------------------------------ */
+
+/** Largest number of floes in a scenario. */
+#define SS_MAX_FLOES 64
+
+/** A row of identical box ice floes floating in the boat's world (engines with contact only: the
+ *  reference integrator cannot run them). Floe k (0-based) starts with its centre at
+ *  first + k spacing (NED), level, at rest; each is a free rigid body under gravity with the
+ *  buoyancy and drag of subsim/floater.h, colliding with the hull, the other floes, the buoy and
+ *  the obstacles. */
+typedef struct ssFloesDef {
+    int count;                   /**< number of floes, 0..SS_MAX_FLOES (default 0: none) */
+    double size[3];              /**< edge lengths along north, east and down, m (> 0; default
+                                      1.2, 1.2, 0.3) */
+    double density;              /**< ice density, kg/m^3 (> 0 and < the water's, so it floats;
+                                      default 917) */
+    double first[3];             /**< NED position of floe 0's centre, m (default 0, 0, 0) */
+    double spacing[3];           /**< offset from each floe to the next, NED, m (default 0, 2, 0);
+                                      floes must not overlap */
+    int afloat;                  /**< nonzero (default): each floe starts at its analytic
+                                      equilibrium draft (z = sea + (rho_ice/rho_w - 1/2) height),
+                                      the z components of first and spacing are ignored */
+    int grid;                    /**< volume cells per axis of each floe (1..256; default 16) */
+    double drag_cd;              /**< quadratic drag coefficient (floater.h; >= 0, default 1) */
+    double linear_damping;       /**< 1/s (floater.h; >= 0, default 0.5) */
+    double angular_damping;      /**< 1/s (floater.h; >= 0, default 0.5) */
+} ssFloesDef;
+
+/** A spherical buoy on a rigid tether (a rod with a ball joint at each end, modelled as one ball
+ *  joint between the hull and the buoy at the hull point: the buoy hangs at tether_length from
+ *  it), towed by the boat. The joint is re-anchored after every COM move of the hull. */
+typedef struct ssBuoyDef {
+    int enabled;                 /**< default 0 */
+    double radius;               /**< m (> 0; default 0.15) */
+    double mass;                 /**< kg (> 0; default 5) */
+    double hull_point[3];        /**< the tether's end on the hull, FRD body frame from O, m
+                                      (default 0.2, 0, -0.55: the sail top) */
+    double tether_length;        /**< from the hull point to the buoy's centre, m (> radius;
+                                      default 1.5); the buoy starts straight above the hull
+                                      point (world up) */
+    int grid;                    /**< volume cells per axis of the buoy (1..256; default 16) */
+} ssBuoyDef;
+
+/** The scene around the boat. Default: nothing. */
+typedef struct ssSceneDef {
+    ssFloesDef floes;            /**< a row of box ice floes (default: none) */
+    ssBuoyDef buoy;              /**< a tethered buoy (default: none) */
+} ssSceneDef;
+
+/** 1 if the scenario has scene bodies (engine runners only). */
+#define SS_SCENARIO_HAS_BODIES(sc) ((sc)->scene.floes.count > 0 || (sc)->scene.buoy.enabled)
+
+/** Per-floe results of an engine run with scene bodies (summary.json "bodies"). */
+typedef struct ssFloeStats {
+    double max_speed;            /**< largest speed of the floe's centre, m/s */
+    double final_draft;          /**< depth of the floe's lowest corner below the sea at the end, m */
+    double final_fraction;       /**< submerged volume fraction at the end */
+    double max_kinetic_energy;   /**< largest translational + rotational kinetic energy, J */
+    double final_kinetic_energy; /**< J */
+    double max_energy;           /**< largest mechanical energy relative to the start, J: kinetic
+                                      + gravity + the hydrostatic potential (the work of the
+                                      buoyancy, integrated along the path) */
+    double displacement;         /**< horizontal distance from the start to the end, m */
+    double final_position[3];    /**< NED, m */
+    int finite;                  /**< 1 if every state stayed finite */
+} ssFloeStats;
+
+/** Scene results (floes, buoy) of an engine run. */
+typedef struct ssSceneStats {
+    int n_floes;                 /**< floes in the run (entries of floes[] in use) */
+    ssFloeStats floes[SS_MAX_FLOES]; /**< per floe, in scenario order */
+    double hull_max_speed;       /**< largest speed of O over the run, m/s */
+    double hull_work;            /**< work done by the hull's contact forces on the floes
+                                      (integral of F . v + T . omega over the run), J; -1 when
+                                      the engine does not measure it */
+    double floes_energy_gain_max;/**< largest total mechanical-energy gain of the floes over
+                                      their start (sum of ssFloeStats energies), J: with no energy
+                                      created it stays below hull_work (+ integration error) */
+    double energy_excess_max;    /**< largest (total floe energy gain - hull work so far) over
+                                      the run, J: <= 0 up to integration error when the scene
+                                      creates no energy (drag and inelastic contact remove it) */
+    int has_buoy;                /**< 1 if the run has a buoy (the buoy_* fields are valid) */
+    double buoy_joint_error_max; /**< largest distance between the joint's two anchors, m */
+    double buoy_anchor_error_max;/**< largest distance of the hull-side anchor from its hull
+                                      point after a mass push, m (the re-anchoring) */
+    double buoy_tension_max;     /**< largest joint force, N */
+    double buoy_final_depth;     /**< NED depth of the buoy's centre at the end, m */
+    double buoy_max_speed;       /**< m/s */
+} ssSceneStats;
+
 /** A complete scenario: the boat, its environment, the blow, the initial state, the run and the
  *  obstacles. A plain value (no pointers, copy freely); start from ss_default_scenario() and
  *  change fields, or load a file with subsim_io/scenario_io.h. SI units throughout. */
@@ -195,6 +287,7 @@ typedef struct ssScenario {
     /** integration, output and stopping */
     ssRunDef run;
     ssObstaclesDef obstacles;    /**< static obstacles (contact scenarios); default: none */
+    ssSceneDef scene;            /**< other bodies (floes, a buoy); default: none */
 } ssScenario;
 
 /** The seed paper's case with our documented representative values (see sim.c): BB2 at 1/20,
