@@ -119,7 +119,10 @@ static int bench_ode(const ssModel *m, const ssScenario *sc, double duration, Sc
     memset(&c, 0, sizeof c);
     c.world = dWorldCreate();
     dWorldSetGravity(c.world, 0, 0, -sc->env.gravity);
-    dSpaceID space = dHashSpaceCreate(0);
+    /* sweep-and-prune: ODE's hash space allocates its cell lists in every dSpaceCollide (malloc
+     * and free were 5 % of the step, the space's collide another 6 %); SAP halves the collision
+     * time of this scene */
+    dSpaceID space = dSweepAndPruneSpaceCreate(0, dSAP_AXES_XYZ);
     c.contacts = dJointGroupCreate(0);
     ssError err = {0};
     dBodyID floe[N_FLOES];
