@@ -136,10 +136,18 @@ void ss_frame_rot_body_to_ned(const ssFrameMap *map, const double Re[3][3], doub
 
 void ss_frame_tensor_from_frd(const ssFrameMap *map, const double I[3][3], double out[3][3])
 {
-    double t[3][3], Ct[3][3];
-    ss_m3_transpose(SS_CM3(map->C), Ct);
-    ss_m3_mul(SS_CM3(Ct), I, t);            /* C^T I */
-    ss_m3_mul(SS_CM3(t), SS_CM3(map->C), out); /* C^T I C */
+    /* C^T I C with C a signed permutation: engine axis a is world axis r(a) with sign g(a), so
+     * out[a][b] = g(a) g(b) I[r(a)][r(b)] (exact, no products) */
+    int r[3] = {0, 0, 0};
+    double g[3] = {0.0, 0.0, 0.0};
+    for (int a = 0; a < 3; a++)
+        for (int k = 0; k < 3; k++)
+            if (map->C[k][a] != 0.0) {
+                r[a] = k;
+                g[a] = map->C[k][a];
+            }
+    for (int a = 0; a < 3; a++)
+        for (int b = 0; b < 3; b++) out[a][b] = g[a] * g[b] * I[r[a]][r[b]];
 }
 
 void ss_frame_state_from_engine(const ssFrameMap *map, const ssEngineBody *eb,

@@ -278,7 +278,7 @@ void ss_adapter_nu_dot(const double R[3][3], const double nu[6], const double v_
  *  time in their stats) and scale the sums to all steps: reading the clock on every step would
  *  itself be a visible part of the adapter's cost. Prime, so it does not lock onto the
  *  periodic spectral-radius checks (every 1000 steps by default). */
-#define SS_ADAPTER_TIMING_STRIDE 7
+#define SS_ADAPTER_TIMING_STRIDE 13
 
 /** Sampled timing of an adapter's (sub)steps (see SS_ADAPTER_TIMING_STRIDE). Zero it, set
  *  clock_read, then add every timed step with ss_adapter_timing_add. */
