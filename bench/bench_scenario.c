@@ -1,5 +1,6 @@
 /* Scenario benchmark: wall time and real-time factor of the reference integrator on a scenario,
- * at the scenario's own tank grids and at the paper's 50 x 100 x 100, to surfacing (as the
+ * at the scenario's own tank grids and at the default grid 50 x 100 x 100 (the scenario format's
+ * default for boat.tanks[].grid, the paper's), to surfacing (as the
  * scenario runs) and over the full duration. Only the stepping is timed (no output files). */
 #define _POSIX_C_SOURCE 200809L
 #include "bench.h"
@@ -82,7 +83,7 @@ int ss_bench_scenario(const char *path, const char *engine, int json)
                 runner_engine_names());
         return 2;
     }
-    static ssScenario sc, paper;
+    static ssScenario sc, paper; /* paper: every tank at the default grid */
     ssIoError ioe;
     memset(&ioe, 0, sizeof ioe);
     if (ss_scenario_load_file(path, NULL, 0, &sc, &ioe) != SS_OK) {
@@ -98,7 +99,7 @@ int ss_bench_scenario(const char *path, const char *engine, int json)
     const int progress = isatty(STDERR_FILENO);
     struct { const char *name; const ssScenario *sc; int stop; double sim, wall; long steps; double share; } r[4] = {
         {"scenario_grid_to_surface", &sc, 1, 0, 0, 0, 0}, {"scenario_grid_full_duration", &sc, 0, 0, 0, 0, 0},
-        {"paper_grid_to_surface", &paper, 1, 0, 0, 0, 0}, {"paper_grid_full_duration", &paper, 0, 0, 0, 0, 0}};
+        {"default_grid_to_surface", &paper, 1, 0, 0, 0, 0}, {"default_grid_full_duration", &paper, 0, 0, 0, 0, 0}};
     char msg[512] = "";
     for (int i = 0; i < 4; i++) {
         if (progress) fprintf(stderr, "bench scenario: %s ...\n", r[i].name);
@@ -127,7 +128,7 @@ int ss_bench_scenario(const char *path, const char *engine, int json)
         json_t *o = json_pack("{s:s,s:s,s:f,s:s}", "scenario", sc.name, "engine", engine, "dt_s", sc.run.dt,
                               "integrator", integ ? integ : "?");
         json_object_set_new(o, "scenario_grid", g ? json_pack("[i,i,i]", g[0], g[1], g[2]) : json_null());
-        json_object_set_new(o, "paper_grid", json_pack("[i,i,i]", 50, 100, 100));
+        json_object_set_new(o, "default_grid", json_pack("[i,i,i]", 50, 100, 100));
         json_object_set_new(o, "repeats", json_integer(BENCH_REPEATS));
         for (int i = 0; i < 4; i++)
         {
@@ -137,9 +138,11 @@ int ss_bench_scenario(const char *path, const char *engine, int json)
             json_object_set_new(ri, "adapter_share", isfinite(r[i].share) ? json_real(r[i].share) : json_null());
             json_object_set_new(o, r[i].name, ri);
         }
-        json_object_set_new(o, "realtime_factor", json_real(r[0].wall > 0 ? r[0].sim / r[0].wall : 0.0));
+        /* the targets (issues 4, 5): to surfacing with the default grid */
+        json_object_set_new(o, "targets_at", json_string("default_grid_to_surface"));
+        json_object_set_new(o, "realtime_factor", json_real(r[2].wall > 0 ? r[2].sim / r[2].wall : 0.0));
         json_object_set_new(o, "target_realtime_factor", json_real(50.0));
-        json_object_set_new(o, "adapter_share", isfinite(r[0].share) ? json_real(r[0].share) : json_null());
+        json_object_set_new(o, "adapter_share", isfinite(r[2].share) ? json_real(r[2].share) : json_null());
         json_object_set_new(o, "target_adapter_share_max", json_real(0.10));
         int rc = json_dumpf(o, stdout, JSON_INDENT(2) | JSON_REAL_PRECISION(6) | JSON_PRESERVE_ORDER);
         json_decref(o);
@@ -157,6 +160,6 @@ int ss_bench_scenario(const char *path, const char *engine, int json)
         printf("\n");
     }
     printf("  (each the fastest of %d runs)\n", BENCH_REPEATS);
-    printf("  targets: >= 50x real time with the scenario's grid; adapter < 10 %% of the step\n");
+    printf("  targets, with the default grid (50 x 100 x 100): >= 50x real time; adapter < 10 %% of the step\n");
     return 0;
 }
