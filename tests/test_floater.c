@@ -262,6 +262,43 @@ static void test_floe_draft(void)
     ss_floater_destroy(f);
 }
 
+/* Debris sinks: a 2500 kg/m^3 box (concrete) released half submerged goes under and falls at a
+ * steady speed where its drag carries its net weight. */
+static void test_debris_sinks(void)
+{
+    const double rho_b = 2500.0, L[3] = {0.4, 0.3, 0.2}, V = L[0] * L[1] * L[2];
+    ssFloaterDef d = ss_default_floater_def();
+    for (int k = 0; k < 3; k++) d.size[k] = L[k];
+    ssError e;
+    ssFloater *f = ss_floater_create(&d, &e);
+    if (!f) { SS_CHECK("debris created", 0); return; }
+    const double m = rho_b * V, W = m * d.gravity;
+    ssFloaterPose ps;
+    memset(&ps, 0, sizeof ps);
+    rot_identity(ps.R);
+    ps.position[2] = 0.0; /* centre at the surface: half submerged */
+    double a_last = 0.0, frac = 0.0, net = 0.0;
+    for (int i = 0; i < 20000; i++) { /* 20 s, dt 1 ms, semi-implicit Euler */
+        ssFloaterLoads Lo;
+        ss_floater_loads(f, &ps, &Lo, NULL);
+        const double a = (Lo.force[2] + W) / m;
+        if (i == 19999) {
+            a_last = a;
+            frac = Lo.fraction;
+            net = W - (-Lo.buoyancy[2]);
+        }
+        ps.velocity[2] += 1e-3 * a;
+        ps.position[2] += 1e-3 * ps.velocity[2];
+    }
+    printf("debris (2500 kg/m^3 box): after 20 s at depth %.2f m, sinking at %.3f m/s (acceleration %.2e m/s^2), "
+           "submerged fraction %.3f, net weight %.1f N\n", ps.position[2], ps.velocity[2], a_last, frac, net);
+    SS_CHECK("debris sinks (deeper than 2 m after 20 s)", ps.position[2] > 2.0);
+    SS_CHECK_NEAR("debris fully submerged", 1.0, frac, 1e-12);
+    SS_CHECK_REL("debris net weight = (rho_b - rho_w) g V", (rho_b - d.water_density) * d.gravity * V, net, 1e-9, 0);
+    SS_CHECK("debris at a steady sinking speed (|a| < 1e-3 m/s^2)", fabs(a_last) < 1e-3 && ps.velocity[2] > 0.0);
+    ss_floater_destroy(f);
+}
+
 static void test_continuity_and_loads(void)
 {
     ssFloaterDef d = ss_default_floater_def();
@@ -326,6 +363,7 @@ int main(void)
     test_cylinder_capsule();
     test_mesh();
     test_floe_draft();
+    test_debris_sinks();
     test_continuity_and_loads();
     return ss_test_finish("floater");
 }
