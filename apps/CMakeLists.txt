@@ -3,6 +3,7 @@ pkg_check_modules(JANSSON REQUIRED IMPORTED_TARGET jansson)
 add_executable(subsim
   subsim.c
   cli_util.c
+  cli_args.c
   cmd_tank.c
   cmd_demo.c
   cmd_bench.c

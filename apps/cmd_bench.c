@@ -3,7 +3,6 @@
 #include "cli_util.h"
 
 #include <stdio.h>
-#include <string.h>
 
 #include "bench.h"
 
@@ -22,42 +21,18 @@ static const char *BENCH_HELP =
 
 int cmd_bench(int argc, char **argv)
 {
-    if (argc < 2 || !strcmp(argv[1], "--help") || !strcmp(argv[1], "-h")) {
-        fputs(BENCH_HELP, argc < 2 ? stderr : stdout);
-        return argc < 2 ? CLI_USAGE : CLI_OK;
+    BenchArgs a;
+    char pmsg[1024];
+    int prc = cli_parse_bench(argc, argv, &a, pmsg, sizeof pmsg);
+    if (a.help) {
+        fputs(BENCH_HELP, prc == CLI_OK ? stdout : stderr);
+        return prc;
     }
-    if (!strcmp(argv[1], "tank")) {
-        int grid[3] = {50, 100, 100}, json = 0, scaling = 1;
-        for (int i = 2; i < argc; i++) {
-            if (!strcmp(argv[i], "--json")) {
-                json = 1;
-            } else if (!strcmp(argv[i], "--no-scaling")) {
-                scaling = 0;
-            } else if (!strcmp(argv[i], "--grid")) {
-                if (i + 1 >= argc)
-                    return cli_usage_error("bench tank", "--grid needs NX,NY,NZ");
-                if (!cli_parse_ints("bench tank", "--grid", argv[++i], grid, 3, 1, 1000))
-                    return CLI_USAGE;
-            } else {
-                return cli_usage_error("bench tank", "unknown option '%s' (see subsim bench --help)", argv[i]);
-            }
-        }
-        return ss_bench_tank(grid, scaling, json);
+    if (prc != CLI_OK) {
+        fprintf(stderr, "%s\n", pmsg);
+        return prc;
     }
-    if (!strcmp(argv[1], "scenario")) {
-        const char *path = NULL, *engine = "ref";
-        int json = 0;
-        for (int i = 2; i < argc; i++) {
-            if (!strcmp(argv[i], "--json")) json = 1;
-            else if (!strcmp(argv[i], "--engine")) {
-                if (i + 1 >= argc) return cli_usage_error("bench scenario", "--engine needs ref, ode or bullet");
-                engine = argv[++i];
-            } else if (argv[i][0] == '-') return cli_usage_error("bench scenario", "unknown option '%s'", argv[i]);
-            else if (!path) path = argv[i];
-            else return cli_usage_error("bench scenario", "unexpected argument '%s'", argv[i]);
-        }
-        if (!path) return cli_usage_error("bench scenario", "missing SCENARIO.yaml");
-        return ss_bench_scenario(path, engine, json);
-    }
-    return cli_usage_error("bench", "unknown benchmark '%s' (see subsim bench --help)", argv[1]);
+    if (a.kind == CLI_BENCH_TANK)
+        return ss_bench_tank(a.grid, a.scaling, a.json);
+    return ss_bench_scenario(a.path, a.engine, a.json);
 }

@@ -5,8 +5,6 @@
 #include "cli_cmds.h"
 #include "cli_util.h"
 
-#include <errno.h>
-#include <getopt.h>
 #include <jansson.h>
 #include <math.h>
 #include <stdio.h>
@@ -55,8 +53,7 @@ static const char *COMPARE_HELP =
     "Exit codes: 0 success, 2 bad input (nothing written), 1 numerical or I/O failure.\n";
 
 #define CMP "compare"
-#define MAX_SETS 64
-#define MAX_DT 16
+#define MAX_DT CLI_MAX_DT
 #define MAX_RUNS 64
 #define GT_RTOL 1e-10
 #define RAD2DEG (180.0 / 3.14159265358979323846)
@@ -389,45 +386,19 @@ static void fmt_num(char *b, size_t n, double v, const char *fmt)
 
 int cmd_compare(int argc, char **argv)
 {
-    enum { O_ENG = 256, O_INT, O_DT, O_COND, O_DUR, O_SET, O_OUT, O_NOPLOTS, O_QUIET, O_HELP };
-    static const struct option opts[] = {
-        {"engines", required_argument, 0, O_ENG},   {"integrators", required_argument, 0, O_INT},
-        {"dt", required_argument, 0, O_DT},         {"condition", required_argument, 0, O_COND},
-        {"duration", required_argument, 0, O_DUR},  {"set", required_argument, 0, O_SET},
-        {"out", required_argument, 0, O_OUT},       {"no-plots", no_argument, 0, O_NOPLOTS},
-        {"quiet", no_argument, 0, O_QUIET},         {"help", no_argument, 0, O_HELP},
-        {0, 0, 0, 0}};
-    const char *engines_s = "ref,ode,bullet", *integ_s = NULL, *dt_s = NULL, *cond = NULL, *dur_s = NULL,
-               *out = NULL;
-    const char *sets[MAX_SETS];
-    int nsets = 0, plots = 1, quiet = 0;
-    optind = 1;
-    opterr = 0;
-    for (;;) {
-        int c = getopt_long(argc, argv, "h", opts, NULL);
-        if (c == -1) break;
-        switch (c) {
-        case O_ENG: engines_s = optarg; break;
-        case O_INT: integ_s = optarg; break;
-        case O_DT: dt_s = optarg; break;
-        case O_COND: cond = optarg; break;
-        case O_DUR: dur_s = optarg; break;
-        case O_OUT: out = optarg; break;
-        case O_SET:
-            if (nsets >= MAX_SETS) return cli_usage_error(CMP, "too many --set options (max %d)", MAX_SETS);
-            sets[nsets++] = optarg;
-            break;
-        case O_NOPLOTS: plots = 0; break;
-        case O_QUIET: quiet = 1; break;
-        case 'h': case O_HELP: fputs(COMPARE_HELP, stdout); return CLI_OK;
-        default:
-            return cli_usage_error(CMP, "unknown or incomplete option '%s' (see subsim compare --help)",
-                                   argv[optind - 1]);
-        }
+    CompareArgs ca;
+    char pmsg[1024];
+    int prc = cli_parse_compare(argc, argv, &ca, pmsg, sizeof pmsg);
+    if (prc != CLI_OK) {
+        fprintf(stderr, "%s\n", pmsg);
+        return prc;
     }
-    if (optind >= argc) return cli_usage_error(CMP, "missing SCENARIO.yaml (see subsim compare --help)");
-    if (optind + 1 < argc) return cli_usage_error(CMP, "unexpected argument '%s'", argv[optind + 1]);
-    const char *path = argv[optind];
+    if (ca.help) {
+        fputs(COMPARE_HELP, stdout);
+        return CLI_OK;
+    }
+    const char *engines_s = ca.engines, *integ_s = ca.integrators, *out = ca.out, *path = ca.path;
+    int plots = ca.plots, quiet = ca.quiet;
 
     /* engines */
     char eng_items[8][32], int_items[8][32];
@@ -489,36 +460,16 @@ int cmd_compare(int argc, char **argv)
     static ssScenario sc;
     ssIoError ioe;
     memset(&ioe, 0, sizeof ioe);
-    if (ss_scenario_load_file(path, sets, nsets, &sc, &ioe) != SS_OK) {
+    if (ss_scenario_load_file(path, ca.ov.sets, ca.ov.nsets, &sc, &ioe) != SS_OK) {
         fprintf(stderr, "subsim compare: %s\n", ioe.message);
         return CLI_USAGE;
     }
-    double v;
-    if (dur_s) {
-        if (!cli_parse_double(CMP, "--duration", dur_s, &v)) return CLI_USAGE;
-        if (!(v > 0)) return cli_usage_error(CMP, "--duration: expected a positive duration in s, got %s", dur_s);
-        sc.run.duration = v;
-    }
-    if (cond) {
-        if (strlen(cond) == 1 && cond[0] >= '1' && cond[0] <= '3') sc.run.condition = (ssCondition)(cond[0] - '0');
-        else return cli_usage_error(CMP, "--condition: expected 1, 2 or 3, got '%s'", cond);
-    }
+    cli_overrides_apply(&ca.ov, &sc);
     double out_dt = fmax(0.05, sc.run.output_dt);
     double dts[MAX_DT] = {0};
     int ndt = 0;
-    if (dt_s) {
-        char dt_items[MAX_DT][32];
-        int n = parse_list(dt_s, dt_items, MAX_DT);
-        if (n < 0) return cli_usage_error(CMP, "--dt: expected up to %d comma-separated time steps in s, got '%s'", MAX_DT, dt_s);
-        for (int i = 0; i < n; i++) {
-            char *end = NULL;
-            errno = 0;
-            double d = strtod(dt_items[i], &end);
-            if (end == dt_items[i] || *end || errno || !isfinite(d))
-                return cli_usage_error(CMP, "--dt: expected a number, got '%s'", dt_items[i]);
-            if (!(d > 0)) return cli_usage_error(CMP, "--dt: expected a positive time step in s, got '%s'", dt_items[i]);
-            dts[ndt++] = d;
-        }
+    if (ca.ov.ndt > 0) {
+        for (int i = 0; i < ca.ov.ndt && i < MAX_DT; i++) dts[ndt++] = ca.ov.dt[i];
     } else {
         dts[ndt++] = sc.run.dt;
     }

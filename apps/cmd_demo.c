@@ -214,31 +214,18 @@ static int demo_convergence(int json)
 
 int cmd_demo(int argc, char **argv)
 {
-    if (argc < 2 || !strcmp(argv[1], "--help") || !strcmp(argv[1], "-h")) {
-        fputs(DEMO_HELP, argc < 2 ? stderr : stdout);
-        return argc < 2 ? CLI_USAGE : CLI_OK;
+    DemoArgs a;
+    char pmsg[1024];
+    int prc = cli_parse_demo(argc, argv, &a, pmsg, sizeof pmsg);
+    if (a.help) {
+        fputs(DEMO_HELP, prc == CLI_OK ? stdout : stderr);
+        return prc;
     }
-    if (!strcmp(argv[1], "tanks")) {
-        int n = 100;
-        for (int i = 2; i < argc; i++) {
-            if (!strcmp(argv[i], "--grid") && i + 1 < argc) {
-                if (!cli_parse_ints("demo tanks", "--grid", argv[++i], &n, 1, 2, 400))
-                    return CLI_USAGE;
-            } else {
-                return cli_usage_error("demo tanks", "unknown option '%s' (see subsim demo --help)", argv[i]);
-            }
-        }
-        return demo_tanks(n);
+    if (prc != CLI_OK) {
+        fprintf(stderr, "%s\n", pmsg);
+        return prc;
     }
-    if (!strcmp(argv[1], "convergence")) {
-        int json = 0;
-        for (int i = 2; i < argc; i++) {
-            if (!strcmp(argv[i], "--json"))
-                json = 1;
-            else
-                return cli_usage_error("demo convergence", "unknown option '%s'", argv[i]);
-        }
-        return demo_convergence(json);
-    }
-    return cli_usage_error("demo", "unknown demo '%s' (tanks or convergence)", argv[1]);
+    if (a.kind == CLI_DEMO_TANKS)
+        return demo_tanks(a.grid);
+    return demo_convergence(a.json);
 }

@@ -3,7 +3,6 @@
 #include "cli_cmds.h"
 #include "cli_util.h"
 
-#include <getopt.h>
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -47,46 +46,21 @@ static const char *RUN_HELP =
     "  --quiet           no progress line (it is shown only on a terminal anyway)\n"
     "Exit codes: 0 success, 2 bad input, 1 numerical or I/O failure, 130 interrupted.\n";
 
-#define MAX_SETS 64
-
 int cmd_run(int argc, char **argv)
 {
-    enum { O_ENGINE = 256, O_INTEG, O_DT, O_DUR, O_COND, O_OUT, O_SET, O_NOPLOTS, O_QUIET, O_HELP };
-    static const struct option opts[] = {
-        {"engine", required_argument, 0, O_ENGINE}, {"integrator", required_argument, 0, O_INTEG},
-        {"dt", required_argument, 0, O_DT},         {"duration", required_argument, 0, O_DUR},
-        {"condition", required_argument, 0, O_COND}, {"out", required_argument, 0, O_OUT},
-        {"set", required_argument, 0, O_SET},       {"no-plots", no_argument, 0, O_NOPLOTS},
-        {"quiet", no_argument, 0, O_QUIET},         {"help", no_argument, 0, O_HELP},
-        {0, 0, 0, 0}};
-    const char *engine = "ref", *integ = NULL, *cond = NULL, *out = NULL, *dt_s = NULL, *dur_s = NULL;
-    const char *sets[MAX_SETS];
-    int nsets = 0, plots = 1, quiet = 0;
-    optind = 1;
-    opterr = 0;
-    for (;;) {
-        int c = getopt_long(argc, argv, "h", opts, NULL);
-        if (c == -1) break;
-        switch (c) {
-        case O_ENGINE: engine = optarg; break;
-        case O_INTEG: integ = optarg; break;
-        case O_DT: dt_s = optarg; break;
-        case O_DUR: dur_s = optarg; break;
-        case O_COND: cond = optarg; break;
-        case O_OUT: out = optarg; break;
-        case O_SET:
-            if (nsets >= MAX_SETS) return cli_usage_error("run", "too many --set options (max %d)", MAX_SETS);
-            sets[nsets++] = optarg;
-            break;
-        case O_NOPLOTS: plots = 0; break;
-        case O_QUIET: quiet = 1; break;
-        case 'h': case O_HELP: fputs(RUN_HELP, stdout); return CLI_OK;
-        default: return cli_usage_error("run", "unknown or incomplete option '%s' (see subsim run --help)", argv[optind - 1]);
-        }
+    RunArgs a;
+    char pmsg[1024];
+    int prc = cli_parse_run(argc, argv, &a, pmsg, sizeof pmsg);
+    if (prc != CLI_OK) {
+        fprintf(stderr, "%s\n", pmsg);
+        return prc;
     }
-    if (optind >= argc) return cli_usage_error("run", "missing SCENARIO.yaml (see subsim run --help)");
-    if (optind + 1 < argc) return cli_usage_error("run", "unexpected argument '%s'", argv[optind + 1]);
-    const char *path = argv[optind];
+    if (a.help) {
+        fputs(RUN_HELP, stdout);
+        return CLI_OK;
+    }
+    const char *path = a.path, *engine = a.engine, *out = a.out;
+    int plots = a.plots, quiet = a.quiet;
     if (!runner_engine(engine))
         return cli_usage_error("run", "--engine: '%s' is not available in this build (engines: %s)", engine,
                                runner_engine_names());
@@ -94,37 +68,17 @@ int cmd_run(int argc, char **argv)
     static ssScenario sc;
     ssIoError ioe;
     memset(&ioe, 0, sizeof ioe);
-    if (ss_scenario_load_file(path, sets, nsets, &sc, &ioe) != SS_OK) {
+    if (ss_scenario_load_file(path, a.ov.sets, a.ov.nsets, &sc, &ioe) != SS_OK) {
         fprintf(stderr, "subsim run: %s\n", ioe.message);
         return CLI_USAGE;
     }
-    double v;
-    if (dt_s) {
-        if (!cli_parse_double("run", "--dt", dt_s, &v)) return CLI_USAGE;
-        if (!(v > 0)) return cli_usage_error("run", "--dt: expected a positive time step in s, got %s", dt_s);
-        sc.run.dt = v;
-    }
-    if (dur_s) {
-        if (!cli_parse_double("run", "--duration", dur_s, &v)) return CLI_USAGE;
-        if (!(v > 0)) return cli_usage_error("run", "--duration: expected a positive duration in s, got %s", dur_s);
-        sc.run.duration = v;
-    }
-    if (integ) {
-        if (!strcmp(integ, "rk4")) sc.run.integrator = SS_INTEGRATOR_RK4;
-        else if (!strcmp(integ, "adaptive")) sc.run.integrator = SS_INTEGRATOR_ADAPTIVE;
-        else return cli_usage_error("run", "--integrator: expected rk4 or adaptive, got '%s'", integ);
-    }
+    cli_overrides_apply(&a.ov, &sc);
+    if (a.integrator >= 0) sc.run.integrator = (ssIntegrator)a.integrator;
     int conds[3] = {(int)sc.run.condition, 0, 0}, ncond = 1, all = 0;
-    if (cond) {
-        if (!strcmp(cond, "all")) {
-            conds[0] = 1; conds[1] = 2; conds[2] = 3;
-            ncond = 3;
-            all = 1;
-        } else if (strlen(cond) == 1 && cond[0] >= '1' && cond[0] <= '3') {
-            conds[0] = cond[0] - '0';
-        } else {
-            return cli_usage_error("run", "--condition: expected 1, 2, 3 or all, got '%s'", cond);
-        }
+    if (a.ov.condition == CLI_CONDITION_ALL) {
+        conds[0] = 1; conds[1] = 2; conds[2] = 3;
+        ncond = 3;
+        all = 1;
     }
     sc.run.condition = (ssCondition)conds[0];
     if (ss_scenario_check(&sc, path, &ioe) != SS_OK) {

@@ -3,7 +3,6 @@
 #include "cli_cmds.h"
 #include "cli_util.h"
 
-#include <getopt.h>
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -43,117 +42,27 @@ static const char *TANK_HELP =
     "elements -integral(x y dm)), free_surface_area_m2, level_m, capacity_m3, fill.\n"
     "Exit codes: 0 success, 2 bad input or usage, 1 other failure.\n";
 
-static int parse_axis(const char *text, int *axis)
-{
-    if (text && strlen(text) == 1 && text[0] >= 'x' && text[0] <= 'z') {
-        *axis = text[0] - 'x';
-        return 1;
-    }
-    return 0;
-}
-
 int cmd_tank(int argc, char **argv)
 {
     const char *cmd = "tank";
-    enum { O_SHAPE = 256, O_SIZE, O_RADIUS, O_LENGTH, O_AXIS, O_WATER, O_FILL, O_REMOVE,
-           O_ATT, O_GRID, O_DENSITY, O_METHOD, O_JSON, O_HELP };
-    static const struct option opts[] = {
-        {"shape", required_argument, 0, O_SHAPE},   {"size", required_argument, 0, O_SIZE},
-        {"radius", required_argument, 0, O_RADIUS}, {"length", required_argument, 0, O_LENGTH},
-        {"axis", required_argument, 0, O_AXIS},     {"water-kg", required_argument, 0, O_WATER},
-        {"fill", required_argument, 0, O_FILL},     {"remove-kg", required_argument, 0, O_REMOVE},
-        {"attitude", required_argument, 0, O_ATT},  {"grid", required_argument, 0, O_GRID},
-        {"density", required_argument, 0, O_DENSITY}, {"method", required_argument, 0, O_METHOD},
-        {"json", no_argument, 0, O_JSON},           {"help", no_argument, 0, O_HELP},
-        {0, 0, 0, 0}};
-    const char *shape_name = NULL, *method = "cells";
-    double size[3] = {0, 0, 0}, radius = NAN, length = NAN, att_deg[3] = {0, 0, 0};
-    double density = 1000.0, amount = 0.0;
-    int axis = -1, have_size = 0, json = 0, amount_kind = 0, n_amount = 0;
-    ssTankDef def = ss_default_tank_def();
-
-    optind = 1;
-    opterr = 0;
-    for (;;) {
-        int c = getopt_long(argc, argv, "h", opts, NULL);
-        if (c == -1)
-            break;
-        switch (c) {
-        case O_SHAPE: shape_name = optarg; break;
-        case O_SIZE:
-            if (!cli_parse_doubles(cmd, "--size", optarg, size, 3)) return CLI_USAGE;
-            have_size = 1;
-            break;
-        case O_RADIUS: if (!cli_parse_double(cmd, "--radius", optarg, &radius)) return CLI_USAGE; break;
-        case O_LENGTH: if (!cli_parse_double(cmd, "--length", optarg, &length)) return CLI_USAGE; break;
-        case O_AXIS:
-            if (!parse_axis(optarg, &axis))
-                return cli_usage_error(cmd, "--axis: expected x, y or z, got '%s'", optarg);
-            break;
-        case O_WATER: case O_FILL: case O_REMOVE:
-            if (!cli_parse_double(cmd, c == O_WATER ? "--water-kg" : c == O_FILL ? "--fill" : "--remove-kg",
-                                  optarg, &amount))
-                return CLI_USAGE;
-            amount_kind = c;
-            n_amount++;
-            break;
-        case O_ATT: if (!cli_parse_doubles(cmd, "--attitude", optarg, att_deg, 3)) return CLI_USAGE; break;
-        case O_GRID:
-            if (!cli_parse_ints(cmd, "--grid", optarg, def.grid, 3, 1, 100000)) return CLI_USAGE;
-            break;
-        case O_DENSITY: if (!cli_parse_double(cmd, "--density", optarg, &density)) return CLI_USAGE; break;
-        case O_METHOD: method = optarg; break;
-        case O_JSON: json = 1; break;
-        case 'h': case O_HELP: fputs(TANK_HELP, stdout); return CLI_OK;
-        default:
-            return cli_usage_error(cmd, "unknown or incomplete option '%s' (see subsim tank --help)",
-                                   argv[optind - 1]);
-        }
+    TankArgs a;
+    char pmsg[1024];
+    int prc = cli_parse_tank(argc, argv, &a, pmsg, sizeof pmsg);
+    if (prc != CLI_OK) {
+        fprintf(stderr, "%s\n", pmsg);
+        return prc;
     }
-    if (optind < argc)
-        return cli_usage_error(cmd, "unexpected argument '%s' (see subsim tank --help)", argv[optind]);
-
-    /* shape */
-    ssShape shape;
-    if (!shape_name)
-        return cli_usage_error(cmd, "--shape is required (box or cylinder)");
-    if (strcmp(shape_name, "box") == 0) {
-        if (!have_size) return cli_usage_error(cmd, "--shape box needs --size LX,LY,LZ");
-        if (!isnan(radius) || !isnan(length) || axis >= 0)
-            return cli_usage_error(cmd, "--radius/--length/--axis apply to --shape cylinder only");
-        shape = ss_shape_box(size[0], size[1], size[2]);
-    } else if (strcmp(shape_name, "cylinder") == 0) {
-        if (isnan(radius) || isnan(length) || axis < 0)
-            return cli_usage_error(cmd, "--shape cylinder needs --radius R --length L --axis x|y|z");
-        if (have_size) return cli_usage_error(cmd, "--size applies to --shape box only");
-        shape = ss_shape_cylinder(radius, length, axis);
-    } else {
-        return cli_usage_error(cmd, "--shape: expected box or cylinder, got '%s'", shape_name);
+    if (a.help) {
+        fputs(TANK_HELP, stdout);
+        return CLI_OK;
     }
+    const char *shape_name = a.shape_name, *method = a.method;
+    const ssShape shape = a.shape;
+    ssTankDef def = a.def;
+    const double density = a.density, cap = a.capacity, volume = a.volume;
+    const double *att_deg = a.att_deg;
+    const int json = a.json;
     ssError err = {0};
-    if (ss_shape_validate(&shape, &err) != SS_OK)
-        return cli_usage_error(cmd, "%s", err.message);
-    if (!(density > 0.0))
-        return cli_usage_error(cmd, "--density: expected a positive density in kg/m^3, got %g", density);
-    if (strcmp(method, "cells") && strcmp(method, "exact") && strcmp(method, "sort"))
-        return cli_usage_error(cmd, "--method: expected cells, exact or sort, got '%s'", method);
-
-    /* amount of water */
-    if (n_amount != 1)
-        return cli_usage_error(cmd, "give exactly one of --water-kg, --fill, --remove-kg (got %d)", n_amount);
-    double cap = ss_shape_volume(&shape), full_kg = density * cap, volume = 0.0;
-    if (amount_kind == O_FILL) {
-        if (!(amount >= 0.0 && amount <= 1.0))
-            return cli_usage_error(cmd, "--fill: expected a fraction in [0, 1], got %g", amount);
-        volume = amount * cap;
-    } else {
-        double kg = amount_kind == O_WATER ? amount : full_kg - amount;
-        const char *opt = amount_kind == O_WATER ? "--water-kg" : "--remove-kg";
-        if (!(amount >= 0.0) || kg < 0.0 || kg > full_kg * (1.0 + 1e-12))
-            return cli_usage_error(cmd, "%s: %g kg is outside [0, %g] kg (the full tank holds %g kg)",
-                                   opt, amount, full_kg, full_kg);
-        volume = fmin(kg / density, cap);
-    }
 
     const double deg = acos(-1.0) / 180.0;
     double R[3][3], down[3];

@@ -51,51 +51,28 @@ static json_t *error_json(const ssIoError *e)
 int cmd_validate(int argc, char **argv)
 {
     const char *cmd = "validate";
-    const char *file = NULL;
-    int json = 0, dump = 0, n_sets = 0;
-    const char **sets = calloc((size_t)(argc > 0 ? argc : 1), sizeof *sets);
-    if (!sets)
-        return cli_failure(cmd, "out of memory");
-    for (int i = 1; i < argc; i++) {
-        const char *a = argv[i];
-        if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
-            fputs(VALIDATE_HELP, stdout);
-            free(sets);
-            return CLI_OK;
-        } else if (!strcmp(a, "--json")) {
-            json = 1;
-        } else if (!strcmp(a, "--dump")) {
-            dump = 1;
-        } else if (!strcmp(a, "--set")) {
-            if (i + 1 >= argc) {
-                free(sets);
-                return cli_usage_error(cmd, "--set: expected KEY=VALUE after it");
-            }
-            sets[n_sets++] = argv[++i];
-        } else if (!strncmp(a, "--set=", 6)) {
-            sets[n_sets++] = a + 6;
-        } else if (a[0] == '-' && a[1] != '\0') {
-            free(sets);
-            return cli_usage_error(cmd, "unknown option '%s' (see subsim validate --help)", a);
-        } else if (!file) {
-            file = a;
-        } else {
-            free(sets);
-            return cli_usage_error(cmd, "one FILE only, got '%s' and '%s'", file, a);
-        }
+    ValidateArgs a;
+    char pmsg[1024];
+    int prc = cli_parse_validate(argc, argv, &a, pmsg, sizeof pmsg);
+    if (prc != CLI_OK) {
+        fprintf(stderr, "%s\n", pmsg);
+        return prc;
     }
-    if (!file) {
-        free(sets);
-        return cli_usage_error(cmd, "expected a scenario FILE (see subsim validate --help)");
+    if (a.help) {
+        fputs(VALIDATE_HELP, stdout);
+        cli_validate_args_free(&a);
+        return CLI_OK;
     }
+    const char *file = a.file;
+    int json = a.json, dump = a.dump;
     ssScenario *sc = malloc(sizeof *sc);
     if (!sc) {
-        free(sets);
+        cli_validate_args_free(&a);
         return cli_failure(cmd, "out of memory");
     }
     ssIoError err;
-    ssStatus st = ss_scenario_load_file(file, sets, n_sets, sc, &err);
-    free(sets);
+    ssStatus st = ss_scenario_load_file(file, a.sets, a.nsets, sc, &err);
+    cli_validate_args_free(&a);
     int rc;
     if (st != SS_OK) {
         fprintf(stderr, "%s\n", err.message);
@@ -137,24 +114,19 @@ int cmd_validate(int argc, char **argv)
 int cmd_scenario_keys(int argc, char **argv)
 {
     const char *cmd = "scenario-keys";
-    int markdown = 0;
-    const char *output = NULL;
-    for (int i = 1; i < argc; i++) {
-        const char *a = argv[i];
-        if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
-            fputs(KEYS_HELP, stdout);
-            return CLI_OK;
-        } else if (!strcmp(a, "--markdown")) {
-            markdown = 1;
-        } else if (!strcmp(a, "--output")) {
-            if (i + 1 >= argc)
-                return cli_usage_error(cmd, "--output: expected a file name after it");
-            output = argv[++i];
-        } else {
-            return cli_usage_error(cmd, "unknown argument '%s' (see subsim scenario-keys --help)",
-                                   a);
-        }
+    KeysArgs a;
+    char pmsg[1024];
+    int prc = cli_parse_scenario_keys(argc, argv, &a, pmsg, sizeof pmsg);
+    if (prc != CLI_OK) {
+        fprintf(stderr, "%s\n", pmsg);
+        return prc;
     }
+    if (a.help) {
+        fputs(KEYS_HELP, stdout);
+        return CLI_OK;
+    }
+    int markdown = a.markdown;
+    const char *output = a.output;
     FILE *out = stdout;
     if (output) {
         out = fopen(output, "w");
