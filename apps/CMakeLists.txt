@@ -1,9 +1,12 @@
 # The subsim CLI.
 pkg_check_modules(JANSSON REQUIRED IMPORTED_TARGET jansson)
+# The option parsers (parse only, no I/O): linked into the CLI and into tests/fuzz/fuzz_cli.c.
+add_library(subsim_cli_args STATIC cli_args.c)
+target_include_directories(subsim_cli_args PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(subsim_cli_args PUBLIC subsim::common)
 add_executable(subsim
   subsim.c
   cli_util.c
-  cli_args.c
   cmd_tank.c
   cmd_demo.c
   cmd_bench.c
@@ -12,7 +15,7 @@ add_executable(subsim
   cmd_compare.c
   runner.c
 )
-target_link_libraries(subsim PRIVATE subsim::common subsim::io subsim_bench PkgConfig::JANSSON)
+target_link_libraries(subsim PRIVATE subsim_cli_args subsim::common subsim::io subsim_bench PkgConfig::JANSSON)
 if(TARGET subsim::ode)
   target_link_libraries(subsim PRIVATE subsim::ode)
   target_compile_definitions(subsim PRIVATE SUBSIM_HAVE_ODE=1)

@@ -61,24 +61,43 @@ subsim_test(robust_threads SOURCES test_robust_threads.c LIBS subsim::common Thr
 subsim_test(robust_alloc SOURCES test_robust_alloc.c LIBS subsim::common m LABELS "common;robust")
 subsim_test(robust_cli SOURCES test_robust_cli.c LIBS PkgConfig::JANSSON m LABELS "cli;robust"
             ARGS $<TARGET_FILE:subsim> ${PROJECT_SOURCE_DIR})
-# The libFuzzer target of the scenario loader and the --set parser: clang only, with
-# -DSUBSIM_FUZZ=ON (tests/fuzz/run.sh configures its own tree with clang and instruments the
-# libraries too). `ctest -L fuzz` then runs it for 30 s over the checked-in seed corpus.
+# The fuzz targets' seed corpora replayed without libFuzzer (any compiler): regression tests of
+# the normal suite, so they also run under ASan/UBSan and valgrind.
+foreach(ft scenario cli)
+  add_executable(replay_${ft} fuzz/replay.c fuzz/fuzz_${ft}.c)
+  set_target_properties(replay_${ft} PROPERTIES C_STANDARD 11)
+endforeach()
+target_link_libraries(replay_scenario PRIVATE subsim::io)
+target_link_libraries(replay_cli PRIVATE subsim_cli_args)
+add_test(NAME fuzz_scenario_corpus COMMAND replay_scenario ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus)
+add_test(NAME fuzz_cli_corpus COMMAND replay_cli ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus_cli)
+set_tests_properties(fuzz_scenario_corpus fuzz_cli_corpus PROPERTIES LABELS "robust" TIMEOUT 600)
+
+# The libFuzzer targets: the scenario loader and the --set parser (fuzz_scenario), the CLI option
+# parsers (fuzz_cli). clang only, with -DSUBSIM_FUZZ=ON (tests/fuzz/run.sh configures its own
+# tree with clang and instruments the libraries too; scripts/test.sh runs it). `ctest -L fuzz`
+# then runs each for 30 s over its checked-in seed corpus.
 option(SUBSIM_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
 if(SUBSIM_FUZZ)
   if(CMAKE_C_COMPILER_ID STREQUAL "Clang")
-    add_executable(fuzz_scenario fuzz/fuzz_scenario.c)
-    target_link_libraries(fuzz_scenario PRIVATE subsim::io)
-    target_compile_options(fuzz_scenario PRIVATE -fsanitize=fuzzer,address,undefined
-                           -fno-sanitize-recover=all -fno-omit-frame-pointer)
-    target_link_options(fuzz_scenario PRIVATE -fsanitize=fuzzer,address,undefined)
-    set(FUZZ_WORK ${CMAKE_CURRENT_BINARY_DIR}/fuzz-ctest)
-    add_test(NAME fuzz_scenario_smoke
-             COMMAND ${CMAKE_COMMAND} -E env ASAN_OPTIONS=detect_leaks=1
-                     UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
-                     sh -c "rm -rf '${FUZZ_WORK}' && mkdir -p '${FUZZ_WORK}/corpus' && exec \"$0\" -max_total_time=30 -timeout=10 -rss_limit_mb=2048 -max_len=16384 -print_final_stats=1 -artifact_prefix='${FUZZ_WORK}/' '${FUZZ_WORK}/corpus' '${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus'"
-                     $<TARGET_FILE:fuzz_scenario>)
-    set_tests_properties(fuzz_scenario_smoke PROPERTIES LABELS "fuzz;robust" TIMEOUT 300)
+    set(FUZZ_LIB_scenario subsim::io)
+    set(FUZZ_LIB_cli subsim_cli_args)
+    set(FUZZ_CORPUS_scenario ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus)
+    set(FUZZ_CORPUS_cli ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus_cli)
+    foreach(ft scenario cli)
+      add_executable(fuzz_${ft} fuzz/fuzz_${ft}.c)
+      target_link_libraries(fuzz_${ft} PRIVATE ${FUZZ_LIB_${ft}})
+      target_compile_options(fuzz_${ft} PRIVATE -fsanitize=fuzzer,address,undefined
+                             -fno-sanitize-recover=all -fno-omit-frame-pointer)
+      target_link_options(fuzz_${ft} PRIVATE -fsanitize=fuzzer,address,undefined)
+      set(FUZZ_WORK ${CMAKE_CURRENT_BINARY_DIR}/fuzz-ctest-${ft})
+      add_test(NAME fuzz_${ft}_smoke
+               COMMAND ${CMAKE_COMMAND} -E env ASAN_OPTIONS=detect_leaks=1
+                       UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
+                       sh -c "rm -rf '${FUZZ_WORK}' && mkdir -p '${FUZZ_WORK}/corpus' && exec \"$0\" -max_total_time=30 -timeout=10 -rss_limit_mb=2048 -max_len=16384 -print_final_stats=1 -artifact_prefix='${FUZZ_WORK}/' '${FUZZ_WORK}/corpus' '${FUZZ_CORPUS_${ft}}'"
+                       $<TARGET_FILE:fuzz_${ft}>)
+      set_tests_properties(fuzz_${ft}_smoke PROPERTIES LABELS "fuzz;robust" TIMEOUT 300)
+    endforeach()
   else()
     message(WARNING "SUBSIM_FUZZ needs clang (libFuzzer); the C compiler is ${CMAKE_C_COMPILER_ID}: "
                     "no fuzz target (use tests/fuzz/run.sh)")
