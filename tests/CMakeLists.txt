@@ -103,3 +103,6 @@ if(SUBSIM_FUZZ)
                     "no fuzz target (use tests/fuzz/run.sh)")
   endif()
 endif()
+
+# issue 7: malformed scenario files through `subsim run` and `subsim validate`, table-driven
+subsim_test(robust_input SOURCES test_robust_input.c LABELS "cli;robust" ARGS $<TARGET_FILE:subsim>)

@@ -221,8 +221,9 @@ ssStatus ss_scenario_validate(const ssScenario *sc, ssError *err)
             if (!inside_hull(&b->hull, c[q])) {
                 snprintf(f, sizeof f, "boat.tanks[%d].position_m", k);
                 return ss_error_set(err, SS_ERR_INVALID, f,
-                                    "%s: tank '%s' is not inside the pressure hull: its corner (%.3f, %.3f, %.3f) m lies outside (hull radius %.3f m there)",
-                                    f, t->name, c[q][0], c[q][1], c[q][2], ss_hull_radius(&b->hull, c[q][0]));
+                                    "%s: tank '%s' at (%.3f, %.3f, %.3f) m is not inside the pressure hull: its corner (%.3f, %.3f, %.3f) m lies outside (hull radius %.3f m there)",
+                                    f, t->name, t->position[0], t->position[1], t->position[2], c[q][0], c[q][1],
+                                    c[q][2], ss_hull_radius(&b->hull, c[q][0]));
             }
         }
         /* overlap: axis-aligned boxes of the corners in the body frame */
@@ -242,8 +243,40 @@ ssStatus ss_scenario_validate(const ssScenario *sc, ssError *err)
                 if (hi1[i] <= lo2[i] || hi2[i] <= lo1[i]) overlap = 0;
             if (overlap) {
                 snprintf(f, sizeof f, "boat.tanks[%d].position_m", k);
-                return ss_error_set(err, SS_ERR_INVALID, f, "%s: tank '%s' overlaps tank '%s'", f, t->name, b->tanks[j].name);
+                return ss_error_set(err, SS_ERR_INVALID, f,
+                                    "%s: tank '%s' at (%.3f, %.3f, %.3f) m overlaps tank '%s' at (%.3f, %.3f, %.3f) m",
+                                    f, t->name, t->position[0], t->position[1], t->position[2], b->tanks[j].name,
+                                    b->tanks[j].position[0], b->tanks[j].position[1], b->tanks[j].position[2]);
             }
+        }
+    }
+    /* the cell grids of the hull and the tanks: each within its memory limit and all together
+     * within the default limit of one grid (ss_tank_create refuses a grid beyond its limit, but
+     * only when the model is built, and not the sum of eight of them) */
+    {
+        const ssTankDef dflt = ss_default_tank_def();
+        const double MiB = 1024.0 * 1024.0, budget = (double)dflt.max_memory_bytes;
+        ssTankDef hd = dflt;
+        for (int i = 0; i < 3; i++) hd.grid[i] = b->hull.grid[i];
+        double total = (double)ss_tank_memory_estimate(&hd);
+        if (total > budget)
+            return ss_error_set(err, SS_ERR_INVALID, "boat.hull.grid",
+                                "boat.hull.grid: grid [%d, %d, %d] needs about %.1f MiB (estimate), more than %.1f MiB",
+                                hd.grid[0], hd.grid[1], hd.grid[2], total / MiB, budget / MiB);
+        for (int k = 0; k < b->n_tanks; k++) {
+            const ssTankDef *td = &b->tanks[k].tank;
+            double est = (double)ss_tank_memory_estimate(td), lim = (double)td->max_memory_bytes;
+            char f[64];
+            snprintf(f, sizeof f, "boat.tanks[%d].grid", k);
+            if (est > lim)
+                return ss_error_set(err, SS_ERR_INVALID, f,
+                                    "%s: grid [%d, %d, %d] needs about %.1f MiB (estimate), more than max_memory_bytes = %.1f MiB",
+                                    f, td->grid[0], td->grid[1], td->grid[2], est / MiB, lim / MiB);
+            total += est;
+            if (total > budget)
+                return ss_error_set(err, SS_ERR_INVALID, f,
+                                    "%s: grid [%d, %d, %d] brings the cell grids of the hull and tanks 0..%d to about %.1f MiB (estimate), more than %.1f MiB together",
+                                    f, td->grid[0], td->grid[1], td->grid[2], k, total / MiB, budget / MiB);
         }
     }
     const ssPropellerDef *p = &b->propeller;
@@ -265,7 +298,9 @@ ssStatus ss_scenario_validate(const ssScenario *sc, ssError *err)
     const ssRunDef *r = &sc->run;
     CHECK_POS("run.duration_s", r->duration);
     CHECK_POS("run.dt_s", r->dt);
-    if (r->dt > r->duration) return fail(err, "run.dt_s", "time step %g s is larger than the duration", r->dt);
+    if (r->dt > r->duration)
+        return ss_error_set(err, SS_ERR_INVALID, "run.dt_s",
+                            "run.dt_s: time step %g s is larger than the duration (run.duration_s = %g s)", r->dt, r->duration);
     if (r->duration / r->dt > 1e10) return fail(err, "run.dt_s", "time step %g s gives more than 1e10 steps", r->dt);
     CHECK_POS("run.output_dt_s", r->output_dt);
     if (r->integrator != SS_INTEGRATOR_RK4 && r->integrator != SS_INTEGRATOR_ADAPTIVE)
