@@ -5,6 +5,8 @@
 
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
 
 static int ss_test_failures = 0;
 static int ss_test_checks = 0;
@@ -46,6 +48,15 @@ static int ss_test_checks = 0;
                     (what), ss_e_, ss_a_);                                                    \
         }                                                                                     \
     } while (0)
+
+/* SUBSIM_TEST_SCALE=quick (scripts/memcheck.sh, the suite under valgrind): the tests that are
+ * heavy under valgrind run a smaller workload (shorter runs, fewer samples), the same checks
+ * where they still apply. */
+static inline int ss_test_quick(void)
+{
+    const char *s = getenv("SUBSIM_TEST_SCALE");
+    return s && strcmp(s, "quick") == 0;
+}
 
 static inline int ss_test_finish(const char *suite)
 {

@@ -256,7 +256,8 @@ static void interrupt_run(const char *what, const char *out, int sig, double del
     if (pid <= 0) return;
     char partial[256];
     snprintf(partial, sizeof partial, "%s.partial-%ld", out, (long)pid);
-    for (int i = 0; i < 1000 && !exists(partial, NULL); i++) sleep_s(0.01);
+    /* up to 10 s for the run to start writing (10 min under valgrind: SUBSIM_TEST_SCALE=quick) */
+    for (int i = 0; i < (ss_test_quick() ? 60000 : 1000) && !exists(partial, NULL); i++) sleep_s(0.01);
     sleep_s(delay);
     kill(pid, sig);
     int rc = finish(pid);
@@ -356,7 +357,8 @@ static void extreme(const char *what, const char *out, const char *const *extra)
 {
     const char *a[MAXARG];
     int n = 0;
-    const char *base[] = {"run", scen, "--duration", "10", "--no-plots", "--quiet", "--out", out};
+    /* quick (the suite under valgrind): 3 s, past every event of the extreme cases */
+    const char *base[] = {"run", scen, "--duration", ss_test_quick() ? "3" : "10", "--no-plots", "--quiet", "--out", out};
     for (size_t i = 0; i < sizeof base / sizeof base[0]; i++) a[n++] = base[i];
     for (int i = 0; extra[i] && n < MAXARG - 1; i++) a[n++] = extra[i];
     a[n] = NULL;

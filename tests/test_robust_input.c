@@ -6,7 +6,8 @@
  * nor any DIR.partial-* behind. Categories: wrong types, unknown keys, duplicate keys, missing
  * required keys, empty file, binary junk, huge numbers, NaN/Inf, negative or zero sizes,
  * negative or zero masses, tanks overlapping, tanks outside the hull, grids too big for memory,
- * dt <= 0, dt larger than the duration. */
+ * dt <= 0, dt larger than the duration. With SUBSIM_TEST_SCALE=quick (under valgrind) only the
+ * first case of each category also goes through validate. */
 #define _XOPEN_SOURCE 700 /* realpath */
 #include <dirent.h>
 #include <fcntl.h>
@@ -221,6 +222,9 @@ int main(int argc, char **argv)
         snprintf(label, sizeof label, "%s (%s): no %s*", c->name, c->category, partial);
         SS_CHECK(label, count_prefix(partial) == 0);
 
+        /* quick (the suite under valgrind): validate the first case of each category only */
+        const int first_of_category = i == 0 || strcmp(c->category, CASES[i - 1].category) != 0;
+        if (ss_test_quick() && !first_of_category) continue;
         const char *val_args[] = {"validate", file, NULL};
         snprintf(label, sizeof label, "%s (%s): subsim validate exit code", c->name, c->category);
         SS_CHECK_EQ_INT(label, 2, run(val_args));

@@ -114,7 +114,7 @@ static void run_pair(Job *a, Job *b)
 int main(int argc, char **argv)
 {
     long steps = 9000; /* 9 s at the default 1 ms: through both blows */
-    if (argc > 1 && !strcmp(argv[1], "quick")) steps = 400;
+    if ((argc > 1 && !strcmp(argv[1], "quick")) || ss_test_quick()) steps = 400; /* quick: under valgrind */
 
     static Job a_alone, b_alone, a_conc, b_conc, a2_conc;
     a_alone.sc = ss_default_scenario();

@@ -203,14 +203,15 @@ static void test_momentum(void)
     ssSim *s = ss_sim_create(m, &err);
     ssLoads L0, L1;
     ss_sim_loads(s, &L0, &err);
-    for (int i = 0; i < 10000; i++) ss_sim_step(s, 1e-3, &err);
+    const int nsteps = 10000; /* 10 s: through the blow */
+    for (int i = 0; i < nsteps; i++) ss_sim_step(s, 1e-3, &err);
     ss_sim_loads(s, &L1, &err);
     const double *x = ss_sim_state(s);
     printf("momentum: mass %.3f -> %.3f kg, velocity (%.12f, %.12f, %.12f) m/s\n", L0.mass.mass, L1.mass.mass, x[7], x[8], x[9]);
     SS_CHECK("the tanks emptied", L1.mass.mass < L0.mass.mass - 40.0);
     SS_CHECK_NEAR("force-free, no rotation: u constant while the mass drops", 1.0, x[7], 1e-9);
     SS_CHECK_NEAR("v constant", 0.3, x[8], 1e-9);
-    SS_CHECK_NEAR("w constant (plus g t of the 1e-9 m/s^2 gravity)", -0.2 + 1e-9 * 10.0, x[9], 1e-12);
+    SS_CHECK_NEAR("w constant (plus g t of the 1e-9 m/s^2 gravity)", -0.2 + 1e-9 * (1e-3 * nsteps), x[9], 1e-12);
     /* boat + expelled water: m1 v + (m0 - m1) v = m0 v */
     SS_CHECK_REL("linear momentum of boat + expelled water conserved (kg m/s)", L0.mass.mass * 1.0,
                  L1.mass.mass * x[7] + (L0.mass.mass - L1.mass.mass) * 1.0, 1e-9, 0);
@@ -253,7 +254,7 @@ static void test_momentum(void)
         ss_quat_to_matrix(xs + 3, R);
         ss_m3_mulv(SS_CM3(R), hb, pass ? H1 : H0);
         if (pass) E1 = E; else E0 = E;
-        if (!pass) for (int i = 0; i < 20000; i++) ss_sim_step(s, 1e-3, &err);
+        if (!pass) for (int i = 0; i < (ss_test_quick() ? 4000 : 20000); i++) ss_sim_step(s, 1e-3, &err); /* quick: under valgrind */
     }
     printf("tumbling 20 s: |H| %.9f -> %.9f, E %.9f -> %.9f\n", ss_v3_norm(H0), ss_v3_norm(H1), E0, E1);
     for (int i = 0; i < 3; i++) SS_CHECK_NEAR("free tumbling: world angular momentum conserved", H0[i], H1[i], 1e-7 * ss_v3_norm(H0));

@@ -249,7 +249,8 @@ static void test_fast_vs_sort(void)
             continue;
         const double cap = ss_tank_capacity(t);
         double wc = 0.0, wi = 0.0;
-        for (int i = 0; i < 30; ++i) {
+        const int samples = ss_test_quick() ? 3 : 30; /* quick: the suite under valgrind */
+        for (int i = 0; i < samples; ++i) {
             const double fill = 0.05 + 0.9 * rnd();
             double down[3];
             random_down(0.15, down);

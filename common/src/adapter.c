@@ -63,6 +63,7 @@ static void quat_from_matrix(const double R[3][3], double q[4])
 ssWorldFrame ss_default_world_frame(void)
 {
     ssWorldFrame f;
+    memset(&f, 0, sizeof f);
     f.up_axis = 2;
     f.up_sign = 1;
     f.sea_level = 0.0;

@@ -103,6 +103,7 @@ static double sqrt_reg_slope(double x, double x0)
 ssBlowScheduleDef ss_default_blow_schedule(void)
 {
     ssBlowScheduleDef d;
+    memset(&d, 0, sizeof d); /* padding too: scenarios compare and hash byte for byte */
     d.t_start_s = 0.0;
     d.t_end_s = 4.0; /* the paper's tank 1: 0-4 s */
     d.mass_end_kg = 0.0;

@@ -163,8 +163,9 @@ static void test_agreement(void)
     ssModel *m = model_or_die(&sc);
     int n_surf;
     double peak;
-    Track ref = run_reference(m, 60001, &n_surf, &peak);
-    SS_CHECK("reference surfaces", n_surf > 0);
+    const int quick = ss_test_quick(); /* the first 3 s only (the suite under valgrind) */
+    Track ref = run_reference(m, quick ? 3001 : 60001, &n_surf, &peak);
+    if (!quick) SS_CHECK("reference surfaces", n_surf > 0);
     printf("agreement: reference (RK4, 1 ms) surfaces at t = %.3f s, peak |pitch| %.3f deg\n", n_surf * 1e-3, peak / DEG);
     const double tol_z = 0.01, tol_p = fmax(0.1 * DEG, 0.02 * peak);
     ssBulletDef def = ss_bullet_default_def();
@@ -225,7 +226,7 @@ static void test_agreement(void)
         ssError err = {0};
         double x[SS_MAX_STATE];
         q4.dz = 0;
-        for (int k = 0; k < 3000; k++) {
+        for (int k = 0; k < 3000 && k < ref.n; k++) {
             ss_bullet_sub_state(s, x, &err);
             q4.dz = fmax(q4.dz, fabs(x[2] - s4.z[k]));
             for (int j = 0; j < 4; j++) frame(w, 0.25e-3, 1);
@@ -478,7 +479,7 @@ static void hist_diff(const Hist *a, const Hist *b, double *dang, double *drate,
 
 static void test_tumbling(void)
 {
-    const double T = 5.0;
+    const double T = ss_test_quick() ? 2.0 : 5.0; /* quick: the suite under valgrind */
     ssScenario sc = tumbling_scenario(1), sd = tumbling_scenario(0);
     ssModel *m = model_or_die(&sc), *md = model_or_die(&sd);
     ssBulletDef def = ss_bullet_default_def();
@@ -517,7 +518,7 @@ static void test_added_mass(void)
         sc.boat.hydro.added_mass[2] = ratios[k] * 570.0;
         sc.run.stop_on_surface = 0;
         ssModel *m = model_or_die(&sc);
-        const double T = 10.0;
+        const double T = ss_test_quick() ? 6.0 : 10.0; /* quick: the suite under valgrind */
         Hist ref = hist_ref(m, T);
         double rise = ref.x[2] - ref.x[13 * (ref.n - 1) + 2];
         ssBulletDef def = ss_bullet_default_def();

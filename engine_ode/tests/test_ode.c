@@ -180,8 +180,9 @@ static void test_agreement(void)
     ssModel *m = model_or_die(&sc);
     int n_surf;
     double peak;
-    Track ref = run_reference(m, 60001, &n_surf, &peak);
-    SS_CHECK("reference surfaces", n_surf > 0);
+    const int quick = ss_test_quick(); /* the first 3 s only (the suite under valgrind) */
+    Track ref = run_reference(m, quick ? 3001 : 60001, &n_surf, &peak);
+    if (!quick) SS_CHECK("reference surfaces", n_surf > 0);
     printf("agreement: reference (RK4, 1 ms) surfaces at t = %.3f s, peak |pitch| %.3f deg\n", n_surf * 1e-3, peak / DEG);
     const double tol_z = 0.01, tol_p = fmax(0.1 * DEG, 0.02 * peak);
     ssOdeDef def = ss_ode_default_def();
@@ -242,8 +243,8 @@ static void test_agreement(void)
     ssModel *mp = model_or_die(&sp);
     int np;
     double peakp;
-    Track refp = run_reference(mp, 120001, &np, &peakp);
-    SS_CHECK("pressure blow: reference surfaces", np > 0);
+    Track refp = run_reference(mp, quick ? 3001 : 120001, &np, &peakp);
+    if (!quick) SS_CHECK("pressure blow: reference surfaces", np > 0);
     OdeRun rpb = run_ode(mp, 1, &def, &refp);
     printf("agreement: pressure blow from 25 m (surfaces at %.2f s, peak |pitch| %.2f deg): ODE 1 ms depth %.3e m, pitch %.3e deg\n",
            np * 1e-3, peakp / DEG, rpb.dz, rpb.dpitch / DEG);
@@ -594,7 +595,7 @@ static void hist_diff(const Hist *a, const Hist *b, double *dang, double *drate,
 
 static void test_tumbling(void)
 {
-    const double T = 5.0;
+    const double T = ss_test_quick() ? 2.0 : 5.0; /* quick: the suite under valgrind */
     ssScenario sc = tumbling_scenario(1), sd = tumbling_scenario(0);
     ssModel *m = model_or_die(&sc), *md = model_or_die(&sd);
     Hist ref = hist_ref(m, T), refd = hist_ref(md, T);
@@ -686,7 +687,7 @@ static void test_added_mass(void)
     for (int k = 0; k < 2; k++) {
         ssScenario sc = heavy_added_mass(ratios[k]);
         ssModel *m = model_or_die(&sc);
-        const double T = 10.0;
+        const double T = ss_test_quick() ? 6.0 : 10.0; /* quick: the suite under valgrind */
         Hist ref = hist_ref(m, T);
         double rise = ref.x[2] - ref.x[13 * (ref.n - 1) + 2];
         ssOdeDef def = ss_ode_default_def(); /* the balanced split */

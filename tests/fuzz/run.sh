@@ -28,12 +28,13 @@ fi
 # finding crashes, not warnings.
 san="-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -Wno-pass-failed"
 t0=$(date +%s)
+mkdir -p "$build"
 cmake -S "$src" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_C_COMPILER="$cc" \
   -DCMAKE_CXX_COMPILER="$cxx" -DSUBSIM_FUZZ=ON -DSUBSIM_WERROR=OFF -DCMAKE_C_FLAGS="$san" \
   -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" >"$build.configure.log" 2>&1 ||
   { cat "$build.configure.log" >&2; exit 2; }
-cmake --build "$build" --target "${targets[@]}" -j"${JOBS:-2}" >"$build.build.log" 2>&1 ||
-  { tail -n 40 "$build.build.log" >&2; exit 2; }
+cmake --build "$build" --target "${targets[@]}" -j"${JOBS:-2}" >"$build/build.log" 2>&1 ||
+  { tail -n 40 "$build/build.log" >&2; exit 2; }
 echo "run.sh: built ${targets[*]} in $(( $(date +%s) - t0 )) s"
 
 corpus_of() {
