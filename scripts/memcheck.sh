@@ -27,19 +27,22 @@ t1=$(date +%s)
 times >"$logs/times.txt" # (a builtin in this shell: no subshell, so the children are ours)
 cpu=$(sed -n 2p "$logs/times.txt" | awk '{ s = 0; for (i = 1; i <= 2; i++) { split($i, a, /[ms]/); s += a[1] * 60 + a[2] } printf "%.0f", s }')
 grep -E '^ *[0-9]+/[0-9]+ MemCheck|tests passed|tests failed|\*\*\*' "$logs/ctest.log" || true
-# per process: the command, its error count and the definitely lost bytes
+# per process: its command and error count (definite leaks count as errors)
 procs=0; bad=0
 for f in "$logs"/vg.*.log; do
   [ -e "$f" ] || continue
-  cmd=$(grep -m1 '== Command:' "$f" | sed 's/.*== Command: //' | cut -c1-110)
-  case "$cmd" in *" -c "*|/bin/sh*|/usr/bin/sh*|/usr/bin/dash*|/bin/dash*) kind=shell ;; *) kind=prog ;; esac
-  errs=$(grep -o 'ERROR SUMMARY: [0-9]*' "$f" | grep -o '[0-9]*$' | tail -n 1)
-  lost=$(grep -o 'definitely lost: [0-9,]* bytes' "$f" | grep -o '[0-9,]* bytes' | tail -n 1)
+  cmd=$(grep -m1 '== Command:' "$f" | sed 's/.*== Command: //' | cut -c1-110 || true)
+  errs=$(grep -o 'ERROR SUMMARY: [0-9]*' "$f" | grep -o '[0-9]*$' | tail -n 1 || true)
   procs=$((procs + 1))
-  if [ "${errs:-0}" != "0" ]; then
+  # no summary: a shell that exec'd gnuplot (not traced) is fine; anything else means valgrind
+  # itself died and counts as failed
+  if [ -z "$errs" ]; then
+    case "$cmd" in *gnuplot*) procs=$((procs - 1)); continue ;; esac
+  fi
+  if [ -z "$errs" ] || [ "$errs" != "0" ]; then
     bad=$((bad + 1))
     echo "memcheck: ERRORS in $cmd ($f):"
-    sed -n '/== [A-Z][a-z]*.*\(Invalid\|uninitialised\|definitely lost\|Mismatched\|overlap\)/,/^==[0-9]*== $/p' "$f" | head -n 60
+    sed -n '6,70p' "$f"
   fi
 done
 echo "memcheck: $procs processes checked (tests, their subsim CLI children and shells), $bad with errors or definite leaks; $((t1 - t0)) s wall, $cpu s CPU"

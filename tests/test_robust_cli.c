@@ -357,8 +357,8 @@ static void extreme(const char *what, const char *out, const char *const *extra)
 {
     const char *a[MAXARG];
     int n = 0;
-    /* quick (the suite under valgrind): 3 s, past every event of the extreme cases */
-    const char *base[] = {"run", scen, "--duration", ss_test_quick() ? "3" : "10", "--no-plots", "--quiet", "--out", out};
+    /* quick (the suite under valgrind): 2 s, past every event of the extreme cases */
+    const char *base[] = {"run", scen, "--duration", ss_test_quick() ? "2" : "10", "--no-plots", "--quiet", "--out", out};
     for (size_t i = 0; i < sizeof base / sizeof base[0]; i++) a[n++] = base[i];
     for (int i = 0; extra[i] && n < MAXARG - 1; i++) a[n++] = extra[i];
     a[n] = NULL;

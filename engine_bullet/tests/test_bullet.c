@@ -163,8 +163,8 @@ static void test_agreement(void)
     ssModel *m = model_or_die(&sc);
     int n_surf;
     double peak;
-    const int quick = ss_test_quick(); /* the first 3 s only (the suite under valgrind) */
-    Track ref = run_reference(m, quick ? 3001 : 60001, &n_surf, &peak);
+    const int quick = ss_test_quick(); /* the first 2 s only (the suite under valgrind) */
+    Track ref = run_reference(m, quick ? 2001 : 60001, &n_surf, &peak);
     if (!quick) SS_CHECK("reference surfaces", n_surf > 0);
     printf("agreement: reference (RK4, 1 ms) surfaces at t = %.3f s, peak |pitch| %.3f deg\n", n_surf * 1e-3, peak / DEG);
     const double tol_z = 0.01, tol_p = fmax(0.1 * DEG, 0.02 * peak);

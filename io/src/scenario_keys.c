@@ -115,7 +115,8 @@ const SsioKey ssio_keys[] = {
     NUM("boat.hull.casing_x_m", "m", OS(boat.hull.casing_x), -1000, 1000, 0,
         "body x of the casing centre"),
     INT3("boat.hull.grid", OS(boat.hull.grid), 2, 4096, 0,
-         "volume cells [nx, ny, nz] over the hull's bounding box (displaced volume, CB)"),
+         "volume cells [nx, ny, nz] over the hull's bounding box (displaced volume, CB); "
+         "the hull and tank grids need at most 2 GiB together (estimated)"),
     /* boat.hull.sail */
     VEC("boat.hull.sail.root_m", "m", OS(boat.hull.sail.root), -1000, 1000, 0,
         "quarter-chord point of the sail root (on the casing deck), body frame"),
@@ -175,7 +176,8 @@ const SsioKey ssio_keys[] = {
     {"boat.tanks[].axis", SSIO_ENUM, "-", OT(tank.shape.axis), 0, 1.0, 0, 0, SSIO_CYL_ONLY,
      AXIS_NAMES, NULL, "cylinder axis in tank axes"},
     INT3("boat.tanks[].grid", OT(tank.grid), 1, 10000, 0,
-         "volume cells [nx, ny, nz] over the tank's bounding box (the paper's 50 x 100 x 100)"),
+         "volume cells [nx, ny, nz] over the tank's bounding box (the paper's 50 x 100 x 100); "
+         "the hull and tank grids need at most 2 GiB together (estimated)"),
     VEC("boat.tanks[].position_m", "m", OT(position), -1000, 1000, REQ,
         "tank centre, body frame"),
     VANG("boat.tanks[].attitude_deg", "deg", OT(rpy), -180, 180, 0,
