@@ -218,7 +218,7 @@ static void test_agreement(void)
     SS_CHECK_NEAR("predicted-acceleration option: pitch within tolerance (rad)", 0.0, rp.dpitch, tol_p);
     /* a y-up world with the sea at y = 2 gives the same NED motion */
     Track shortref = ref;
-    shortref.n = 3001;
+    shortref.n = ref.n < 3001 ? ref.n : 3001; /* quick: the track is shorter */
     OdeRun rz = run_ode(m, 1, &def, &shortref);
     ssOdeDef dy = def;
     dy.frame.up_axis = 1;
