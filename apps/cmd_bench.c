@@ -3,8 +3,6 @@
 #include "cli_util.h"
 
 #include <stdio.h>
-#include <stdlib.h>
-#include <string.h>
 
 #include "bench.h"
 
@@ -18,9 +16,11 @@ static const char *BENCH_HELP =
     "       cost against grid size from 16^3 to 200^3 (skip with --no-scaling). --json prints one\n"
     "       object: grid, median_us_cells, median_us_sort, speedup, median_us_exact, scaling, ...\n"
     "       Progress goes to stderr when it is a terminal.\n"
-    "scenario  wall time and real-time factor of the reference integrator on the scenario at its\n"
-    "       own tank grids and at the paper's 50x100x100, to surfacing and over the full duration\n"
-    "       (target: >= 50x real time at the scenario's grid).\n"
+    "scenario  wall time and real-time factor of the engine (default the reference integrator) on\n"
+    "       the scenario at its own tank grids and at the default grid 50x100x100 (the paper's), to\n"
+    "       surfacing and over the full duration, each the fastest of 3 runs, and for ode and\n"
+    "       bullet the adapter's share of the step (targets at the default grid: >= 50x real time,\n"
+    "       adapter < 10 %).\n"
     "scene  16 submarines (the default boat, default grids) and 32 floating ice floes in ONE engine\n"
     "       world (default --engine ode), dt = 1 ms, for --duration simulated seconds (default 20:\n"
     "       every boat surfaces under a floe): real-time factor (target >= 5x) and the time in the\n"
@@ -28,61 +28,20 @@ static const char *BENCH_HELP =
 
 int cmd_bench(int argc, char **argv)
 {
-    if (argc < 2 || !strcmp(argv[1], "--help") || !strcmp(argv[1], "-h")) {
-        fputs(BENCH_HELP, argc < 2 ? stderr : stdout);
-        return argc < 2 ? CLI_USAGE : CLI_OK;
+    BenchArgs a;
+    char pmsg[1024];
+    int prc = cli_parse_bench(argc, argv, &a, pmsg, sizeof pmsg);
+    if (a.help) {
+        fputs(BENCH_HELP, prc == CLI_OK ? stdout : stderr);
+        return prc;
     }
-    if (!strcmp(argv[1], "tank")) {
-        int grid[3] = {50, 100, 100}, json = 0, scaling = 1;
-        for (int i = 2; i < argc; i++) {
-            if (!strcmp(argv[i], "--json")) {
-                json = 1;
-            } else if (!strcmp(argv[i], "--no-scaling")) {
-                scaling = 0;
-            } else if (!strcmp(argv[i], "--grid")) {
-                if (i + 1 >= argc)
-                    return cli_usage_error("bench tank", "--grid needs NX,NY,NZ");
-                if (!cli_parse_ints("bench tank", "--grid", argv[++i], grid, 3, 1, 1000))
-                    return CLI_USAGE;
-            } else {
-                return cli_usage_error("bench tank", "unknown option '%s' (see subsim bench --help)", argv[i]);
-            }
-        }
-        return ss_bench_tank(grid, scaling, json);
+    if (prc != CLI_OK) {
+        fprintf(stderr, "%s\n", pmsg);
+        return prc;
     }
-    if (!strcmp(argv[1], "scenario")) {
-        const char *path = NULL, *engine = "ref";
-        int json = 0;
-        for (int i = 2; i < argc; i++) {
-            if (!strcmp(argv[i], "--json")) json = 1;
-            else if (!strcmp(argv[i], "--engine")) {
-                if (i + 1 >= argc) return cli_usage_error("bench scenario", "--engine needs ref, ode or bullet");
-                engine = argv[++i];
-            } else if (argv[i][0] == '-') return cli_usage_error("bench scenario", "unknown option '%s'", argv[i]);
-            else if (!path) path = argv[i];
-            else return cli_usage_error("bench scenario", "unexpected argument '%s'", argv[i]);
-        }
-        if (!path) return cli_usage_error("bench scenario", "missing SCENARIO.yaml");
-        return ss_bench_scenario(path, engine, json);
-    }
-    if (!strcmp(argv[1], "scene")) {
-        int json = 0;
-        const char *engine = "ode";
-        double duration = 20.0;
-        for (int i = 2; i < argc; i++) {
-            if (!strcmp(argv[i], "--json")) json = 1;
-            else if (!strcmp(argv[i], "--engine")) {
-                if (i + 1 >= argc) return cli_usage_error("bench scene", "--engine needs ode or bullet");
-                engine = argv[++i];
-            } else if (!strcmp(argv[i], "--duration")) {
-                char *end = NULL;
-                if (i + 1 >= argc) return cli_usage_error("bench scene", "--duration needs seconds");
-                duration = strtod(argv[++i], &end);
-                if (!end || *end || !(duration > 0.0 && duration <= 3600.0))
-                    return cli_usage_error("bench scene", "--duration '%s': expected seconds in (0, 3600]", argv[i]);
-            } else return cli_usage_error("bench scene", "unknown option '%s' (see subsim bench --help)", argv[i]);
-        }
-        return ss_bench_scene(engine, duration, json);
-    }
-    return cli_usage_error("bench", "unknown benchmark '%s' (see subsim bench --help)", argv[1]);
+    if (a.kind == CLI_BENCH_TANK)
+        return ss_bench_tank(a.grid, a.scaling, a.json);
+    if (a.kind == CLI_BENCH_SCENE)
+        return ss_bench_scene(a.engine, a.duration, a.json);
+    return ss_bench_scenario(a.path, a.engine, a.json);
 }

@@ -142,8 +142,9 @@ void motion_test_agreement(const MotionEngine *e)
     ssModel *m = motion_model_or_die(&sc);
     int n_surf;
     double peak;
-    MotionTrack ref = motion_reference(m, 60001, &n_surf, &peak);
-    SS_CHECK("reference surfaces", n_surf > 0);
+    const int quick = ss_test_quick(); /* the first 2 s only (the suite under valgrind) */
+    MotionTrack ref = motion_reference(m, quick ? 2001 : 60001, &n_surf, &peak);
+    if (!quick) SS_CHECK("reference surfaces", n_surf > 0);
     printf("agreement: reference (RK4, 1 ms) surfaces at t = %.3f s, peak |pitch| %.3f deg\n", n_surf * 1e-3, peak / DEG);
     const double tol_z = 0.01, tol_p = fmax(0.1 * DEG, 0.02 * peak);
     const MotionOpts def = motion_default_opts();
@@ -194,8 +195,8 @@ void motion_test_agreement(const MotionEngine *e)
     ssModel *mp = motion_model_or_die(&sp);
     int np;
     double peakp;
-    MotionTrack refp = motion_reference(mp, 120001, &np, &peakp);
-    SS_CHECK("pressure blow: reference surfaces", np > 0);
+    MotionTrack refp = motion_reference(mp, quick ? 2001 : 120001, &np, &peakp);
+    if (!quick) SS_CHECK("pressure blow: reference surfaces", np > 0);
     MotionRun rpb = motion_run(e, mp, 1, &def, &refp, 0);
     printf("agreement: pressure blow from 25 m (surfaces at %.2f s, peak |pitch| %.2f deg): %s 1 ms depth %.3e m, pitch %.3e deg\n",
            np * 1e-3, peakp / DEG, e->name, rpb.dz, rpb.dpitch / DEG);
@@ -211,7 +212,7 @@ void motion_test_frames(const MotionEngine *e)
     ssModel *m = motion_model_or_die(&sc);
     int n_surf;
     double peak;
-    MotionTrack ref = motion_reference(m, 3001, &n_surf, &peak);
+    MotionTrack ref = motion_reference(m, ss_test_quick() ? 1001 : 3001, &n_surf, &peak); /* quick: valgrind */
     MotionOpts dz = motion_default_opts();
     dz.no_shape = 1; /* the engines' test worlds have gravity along z: free motion only */
     MotionOpts dy = dz, dd = dz;
@@ -220,7 +221,7 @@ void motion_test_frames(const MotionEngine *e)
     dy.frame.sea_level = 2.0;
     dd.frame.up_sign = -1; /* an NED-like engine world */
     MotionRun rz = motion_run(e, m, 1, &dz, &ref, 0), ry = motion_run(e, m, 1, &dy, &ref, 0), rd = motion_run(e, m, 1, &dd, &ref, 0);
-    printf("frames: %s, first 3 s, depth diff to the reference: z-up %.3e, y-up %.3e, z-down %.3e m\n", e->name, rz.dz, ry.dz, rd.dz);
+    printf("frames: %s, first %.0f s, depth diff to the reference: z-up %.3e, y-up %.3e, z-down %.3e m\n", e->name, 1e-3 * (ref.n - 1), rz.dz, ry.dz, rd.dz);
     SS_CHECK_NEAR("y-up world = z-up world (depth diff to reference, m)", rz.dz, ry.dz, 1e-9);
     SS_CHECK_NEAR("z-down world = z-up world (depth diff to reference, m)", rz.dz, rd.dz, 1e-9);
     SS_CHECK_NEAR("y-up world = z-up world (pitch diff to reference, rad)", rz.dpitch, ry.dpitch, 1e-9);
@@ -328,7 +329,7 @@ static void hist_diff(const Hist *a, const Hist *b, double *dang, double *drate,
 
 void motion_test_tumbling(const MotionEngine *e)
 {
-    const double T = 5.0;
+    const double T = ss_test_quick() ? 2.0 : 5.0; /* quick: the suite under valgrind */
     ssScenario sc = tumbling_scenario(1), sd = tumbling_scenario(0);
     ssModel *m = motion_model_or_die(&sc), *md = motion_model_or_die(&sd);
     MotionOpts o = motion_default_opts();
@@ -374,7 +375,7 @@ void motion_test_added_mass(const MotionEngine *e, void (*extra)(const ssModel *
         sc.boat.hydro.added_mass[2] = ratios[k] * 570.0;
         sc.run.stop_on_surface = 0;
         ssModel *m = motion_model_or_die(&sc);
-        const double T = 10.0;
+        const double T = ss_test_quick() ? 6.0 : 10.0; /* quick: the suite under valgrind */
         Hist ref = hist_ref(m, T);
         double rise = ref.x[2] - ref.x[13 * (ref.n - 1) + 2];
         MotionOpts o = motion_default_opts(); /* the balanced split */

@@ -148,7 +148,7 @@ static void test_substeps(void)
     ssModel *m = model_or_die(&sc);
     int n_surf;
     double peak;
-    MotionTrack ref = motion_reference(m, 60001, &n_surf, &peak);
+    MotionTrack ref = motion_reference(m, ss_test_quick() ? 2001 : 60001, &n_surf, &peak); /* quick: valgrind */
     const MotionOpts o = motion_default_opts();
     const ssBulletDef def = ss_bullet_default_def();
     /* (b) 1, 4 and 10 substeps per stepSimulation call */
@@ -179,7 +179,7 @@ static void test_substeps(void)
         ssError err = {0};
         double x[SS_MAX_STATE];
         q4.dz = 0;
-        for (int k = 0; k < 3000; k++) {
+        for (int k = 0; k < 3000 && k < ref.n; k++) {
             ss_bullet_sub_state(s, x, &err);
             q4.dz = fmax(q4.dz, fabs(x[2] - s4.samples.z[k]));
             for (int j = 0; j < 4; j++) frame(w, 0.25e-3, 1);
