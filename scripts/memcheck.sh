@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # valgrind memcheck of the CTest suite (issue 7): every test of a built tree that is not labelled
-# slow (nor fuzz) runs under memcheck, and so do the subsim CLI processes the CLI tests start
+# slow (nor fuzz, nor install or docs: those run cmake, the compiler and doxygen, third-party
+# programs; the subsim code they exercise runs in the other tests) runs under memcheck, and so do the subsim CLI processes the CLI tests start
 # (--trace-children; gnuplot is skipped). A memory error or a definite leak in any process makes
 # that process exit 99, the test fail and this script exit 1. The tests that are heavy under
 # valgrind run a smaller workload with SUBSIM_TEST_SCALE=quick, set here (ss_test_quick() in
@@ -18,7 +19,7 @@ opts="$opts --track-origins=no --num-callers=30 --trace-children=yes --trace-chi
 opts="$opts --suppressions=$src/tests/valgrind/subsim.supp --log-file=$logs/vg.%p.log"
 status=0
 t0=$(date +%s)
-SUBSIM_TEST_SCALE=quick ctest --test-dir "$build" -T memcheck -LE 'slow|fuzz' -j "${JOBS:-$(nproc)}" \
+SUBSIM_TEST_SCALE=quick ctest --test-dir "$build" -T memcheck -LE 'slow|fuzz|install|docs' -j "${JOBS:-$(nproc)}" \
   --timeout 1200 --output-on-failure \
   --overwrite MemoryCheckCommand="$(command -v valgrind)" \
   --overwrite MemoryCheckCommandOptions="$opts" >"$logs/ctest.log" 2>&1 || status=1

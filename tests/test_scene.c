@@ -7,7 +7,9 @@
  *                  than the hull's top speed; all finite.
  *   tethered_buoy: the joint's hull-side anchor sits on its hull point after every COM move
  *                  (< 1e-9 m) and the joint stays intact (anchor-to-anchor error < 1 mm).
- * Also: scene keys are validated with clear errors. */
+ * Also: scene keys are validated with clear errors. Under SUBSIM_TEST_SCALE=quick (the suite
+ * under valgrind) both scenes run their first 3 s only: the checks that need the boat at the
+ * surface (the pushed floe, the buoy on the surface) are skipped, the rest run. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -78,7 +80,8 @@ static void test_ice_floes(const Eng *e)
     SS_CHECK("ice_floes loads", m != NULL);
     if (!m) return;
     static ssSceneStats st;
-    SS_CHECK("ice_floes runs", run(e, m, &sc, 0.0, &st) == 0);
+    const int quick = ss_test_quick();
+    SS_CHECK("ice_floes runs", run(e, m, &sc, quick ? 3.0 : 0.0, &st) == 0);
     const ssFloesDef *fd = &sc.scene.floes;
     const double draft = fd->density / sc.env.water_density * fd->size[2];
     SS_CHECK_EQ_INT("floes", fd->count, st.n_floes);
@@ -97,7 +100,7 @@ static void test_ice_floes(const Eng *e)
            "floes' energy gain max %.4g J, gain - work max %.3g J\n", e->name, worst_draft, st.hull_max_speed,
            st.hull_work, st.floes_energy_gain_max, st.energy_excess_max);
     SS_CHECK_NEAR("untouched floes at the analytic draft (1 %)", 0.0, worst_draft, 0.01);
-    SS_CHECK("the floe on the track (2) is pushed aside", pushed == 2);
+    if (!quick) SS_CHECK("the floe on the track (2) is pushed aside", pushed == 2);
     if (st.hull_work >= 0.0) /* the engine measures the hull's work */
         SS_CHECK("no energy created: floes' gain <= the hull's work",
                  st.energy_excess_max <= 1e-6 * fabs(st.hull_work) + 1e-3);
@@ -111,7 +114,8 @@ static void test_tethered_buoy(const Eng *e)
     SS_CHECK("tethered_buoy loads", m != NULL);
     if (!m) return;
     static ssSceneStats st;
-    SS_CHECK("tethered_buoy runs", run(e, m, &sc, 21.0, &st) == 0);
+    const int quick = ss_test_quick();
+    SS_CHECK("tethered_buoy runs", run(e, m, &sc, quick ? 3.0 : 21.0, &st) == 0);
     printf("%s tethered_buoy: anchor vs hull point max %.3g m, joint error max %.3g m, tension max %.4g N, "
            "buoy final depth %.4f m\n", e->name, st.buoy_anchor_error_max, st.buoy_joint_error_max, st.buoy_tension_max,
            st.buoy_final_depth);
@@ -119,7 +123,7 @@ static void test_tethered_buoy(const Eng *e)
     SS_CHECK_NEAR("joint re-anchored on its hull point (< 1e-9 m)", 0.0, st.buoy_anchor_error_max, 1e-9);
     SS_CHECK_NEAR("joint intact (error < 1 mm)", 0.0, st.buoy_joint_error_max, 1e-3);
     SS_CHECK("tether taut (buoyancy > weight)", st.buoy_tension_max > 50.0);
-    SS_CHECK("buoy ends on the surface", fabs(st.buoy_final_depth) < 0.15);
+    if (!quick) SS_CHECK("buoy ends on the surface", fabs(st.buoy_final_depth) < 0.15);
     ss_model_destroy(m);
 }
 
