@@ -26,23 +26,13 @@
 #include <string.h>
 
 #include "ss_test.h"
+#include "ss_test_scenario.h"
 #include "subsim_io/scenario_io.h"
 #include "engine_contact.h"
 
 static ssModel *load(const char *file, ssScenario *sc)
 {
-    char path[1024];
-    snprintf(path, sizeof path, "%s/scenarios/%s", SUBSIM_SOURCE_DIR, file);
-    ssIoError ie;
-    memset(&ie, 0, sizeof ie);
-    if (ss_scenario_load_file(path, NULL, 0, sc, &ie) != SS_OK) {
-        fprintf(stderr, "cannot load %s: %s\n", path, ie.message);
-        return NULL;
-    }
-    ssError err = {0};
-    ssModel *m = ss_model_create(sc, &err);
-    if (!m) fprintf(stderr, "model %s: %s\n", file, err.message);
-    return m;
+    return ss_test_load_scenario(SUBSIM_SOURCE_DIR, file, sc);
 }
 
 /* The ruler-vs-geometry cross-check, per step: the largest |ruler - geometry| so far, m. */

@@ -16,6 +16,7 @@
 #include <string.h>
 
 #include "ss_test.h"
+#include "ss_test_scenario.h"
 #include "subsim_io/scenario_io.h"
 #ifdef SUBSIM_HAVE_ODE
 #include "subsim_ode_runner.h"
@@ -37,18 +38,7 @@ static const char *g_src = ".";
 
 static ssModel *load(const char *file, ssScenario *sc)
 {
-    char path[1024];
-    snprintf(path, sizeof path, "%s/scenarios/%s", g_src, file);
-    ssIoError ie;
-    memset(&ie, 0, sizeof ie);
-    if (ss_scenario_load_file(path, NULL, 0, sc, &ie) != SS_OK) {
-        fprintf(stderr, "cannot load %s: %s\n", path, ie.message);
-        return NULL;
-    }
-    ssError err = {0};
-    ssModel *m = ss_model_create(sc, &err);
-    if (!m) fprintf(stderr, "model %s: %s\n", file, err.message);
-    return m;
+    return ss_test_load_scenario(g_src, file, sc);
 }
 
 /* Runs `secs` (or the scenario's duration when 0); returns 0 on success. */

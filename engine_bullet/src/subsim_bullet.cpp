@@ -177,11 +177,9 @@ extern "C" int ss_bullet_world_add_static_plane(ssBulletWorld *w, const double n
     return static_cast<int>(w->statics.size()) - 1;
 }
 
-extern "C" int ss_bullet_world_add_box(ssBulletWorld *w, const double half[3], double mass,
-                                       const double pos[3])
+/* a body of `shape` (owned by the world from here) at pos, dynamic when mass > 0 */
+static int add_body(ssBulletWorld *w, btCollisionShape *shape, double mass, const double pos[3])
 {
-    if (!w || !half || !pos || !(mass >= 0.0) || !(half[0] > 0.0 && half[1] > 0.0 && half[2] > 0.0)) return -1;
-    btBoxShape *shape = new btBoxShape(btVector3(half[0], half[1], half[2]));
     btVector3 inertia(0, 0, 0);
     if (mass > 0.0) shape->calculateLocalInertia(mass, inertia);
     btTransform tr;
@@ -195,6 +193,13 @@ extern "C" int ss_bullet_world_add_box(ssBulletWorld *w, const double half[3], d
     w->motion_states.push_back(ms);
     w->statics.push_back(b);
     return static_cast<int>(w->statics.size()) - 1;
+}
+
+extern "C" int ss_bullet_world_add_box(ssBulletWorld *w, const double half[3], double mass,
+                                       const double pos[3])
+{
+    if (!w || !half || !pos || !(mass >= 0.0) || !(half[0] > 0.0 && half[1] > 0.0 && half[2] > 0.0)) return -1;
+    return add_body(w, new btBoxShape(btVector3(half[0], half[1], half[2])), mass, pos);
 }
 
 extern "C" int ss_bullet_world_body_position(const ssBulletWorld *w, int index, double pos[3])
@@ -866,20 +871,7 @@ extern "C" int ss_bullet_sub_shape_points(const ssBulletSub *s, double (*pts)[3]
 extern "C" int ss_bullet_world_add_sphere(ssBulletWorld *w, double radius, double mass, const double pos[3])
 {
     if (!w || !pos || !(mass >= 0.0) || !(radius > 0.0) || !std::isfinite(radius)) return -1;
-    btSphereShape *shape = new btSphereShape(radius);
-    btVector3 inertia(0, 0, 0);
-    if (mass > 0.0) shape->calculateLocalInertia(mass, inertia);
-    btTransform tr;
-    tr.setIdentity();
-    tr.setOrigin(btVector3(pos[0], pos[1], pos[2]));
-    btDefaultMotionState *ms = new btDefaultMotionState(tr);
-    btRigidBody::btRigidBodyConstructionInfo ci(mass, ms, shape, inertia);
-    btRigidBody *b = new btRigidBody(ci);
-    w->world->addRigidBody(b);
-    w->shapes.push_back(shape);
-    w->motion_states.push_back(ms);
-    w->statics.push_back(b);
-    return static_cast<int>(w->statics.size()) - 1;
+    return add_body(w, new btSphereShape(radius), mass, pos);
 }
 
 extern "C" int ss_bullet_world_add_static_trimesh(ssBulletWorld *w, const double *vertices, int n_vertices,
