@@ -645,9 +645,10 @@ ssStatus ss_adapter_step_wrench(const ssFrameMap *map, const ssLoads *L, const s
     return SS_OK;
 }
 
-double ss_adapter_rho_check(const ssAddedMassSplit *s, double max_rho, int balance, double scale,
-                            double *rho_max, long *exceeded)
+double ss_adapter_rho_check(const ssAddedMassSplit *s, long steps, int interval, double max_rho,
+                            int balance, double scale, double *rho_max, long *exceeded)
 {
+    if (interval <= 0 || steps % interval != 0) return scale;
     const double rho = ss_added_mass_spectral_radius(s);
     if (rho > *rho_max) *rho_max = rho;
     if (!(rho < max_rho)) (*exceeded)++;

@@ -511,14 +511,11 @@ static ssStatus substep(ssBulletSub *s, double dt, bool timed, ssError *err)
     for (int i = 13; i < s->nstate; i++) s->x[i] = x[i] + dt * dx[i];
     s->t += dt;
     s->stats.steps++;
-    if (s->def.rho_check_interval > 0 && s->stats.steps % s->def.rho_check_interval == 0) {
-        /* a re-balanced scale takes effect at the next push */
-        s->am_scale = ss_adapter_rho_check(&s->em->split, s->def.max_spectral_radius,
-                                           s->def.balance_added_mass, s->am_scale,
-                                           &s->stats.spectral_radius_max,
-                                           &s->stats.spectral_radius_exceeded);
-        s->stats.added_mass_scale = s->am_scale;
-    }
+    /* every rho_check_interval steps; a re-balanced scale takes effect at the next push */
+    s->am_scale = ss_adapter_rho_check(&s->em->split, s->stats.steps, s->def.rho_check_interval,
+                                       s->def.max_spectral_radius, s->def.balance_added_mass, s->am_scale,
+                                       &s->stats.spectral_radius_max, &s->stats.spectral_radius_exceeded);
+    s->stats.added_mass_scale = s->am_scale;
     return SS_OK;
 }
 

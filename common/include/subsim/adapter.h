@@ -336,12 +336,13 @@ ssStatus ss_adapter_step_wrench(const ssFrameMap *map, const ssLoads *L, const s
                                 double t, ssAdapterHistory *h, double nudot[6], double force_w[3],
                                 double torque_w[3], ssError *err);
 
-/** Periodic stability check of a split in use (every `interval` steps of an adapter): records
- *  rho = ss_added_mass_spectral_radius(s) in *rho_max (largest so far) and counts it in
- *  *exceeded when rho >= max_rho; with balance nonzero returns the re-balanced engine scale
- *  (ss_added_mass_balance_scale) for the next split, else `scale` unchanged. */
-double ss_adapter_rho_check(const ssAddedMassSplit *s, double max_rho, int balance, double scale,
-                            double *rho_max, long *exceeded);
+/** Periodic stability check of a split in use, called after every (sub)step of an adapter with
+ *  its step count `steps`: when `interval` > 0 and steps is a multiple of it, records
+ *  rho = ss_added_mass_spectral_radius(s) in *rho_max (largest so far), counts it in *exceeded
+ *  when rho >= max_rho and, with balance nonzero, returns the re-balanced engine scale
+ *  (ss_added_mass_balance_scale) for the next split; otherwise returns `scale` unchanged. */
+double ss_adapter_rho_check(const ssAddedMassSplit *s, long steps, int interval, double max_rho,
+                            int balance, double scale, double *rho_max, long *exceeded);
 
 #ifdef __cplusplus
 }
