@@ -475,7 +475,9 @@ static int write_plots(const ssResultsDir *rd, const Run *runs, int nr, const Pa
     ssComparePlotSpec spec = {title, pr->description, pr->csv, pr->title, pr->contact ? "baseline" : "ground truth",
                               pruns, n, ppairs, np, pr->contact, pr->net_buoyancy,
                               {pr->obstacle_depth[0], pr->obstacle_depth[1]}, pr->floor_m};
-    rc = ss_plot_compare(&spec, rd->partial_dir, msg, mn);
+    ssError pe = {0};
+    rc = ss_plot_compare(&spec, rd->partial_dir, &pe) == SS_OK ? 0 : -1;
+    if (rc) snprintf(msg, mn, "%s", pe.message);
 done:
     for (int i = 0; i < n + 1 && i < MAX_RUNS; i++) free(buf[i]);
     return rc;
@@ -721,15 +723,16 @@ static int compare_plan(Compare *cm, CompareArgs *ca)
         fprintf(stderr, "subsim compare: %s\n", ioe.message);
         return CLI_USAGE;
     }
-    char sname[sizeof cm->sc.name], msg[1024];
+    char sname[sizeof cm->sc.name];
     ss_results_dirname(cm->sc.name, sname, sizeof sname);
     ss_scenario_description(cm->path, cm->desc, sizeof cm->desc);
     int ow = cm->out ? snprintf(cm->odir, sizeof cm->odir, "%s", cm->out)
                      : snprintf(cm->odir, sizeof cm->odir, "results/%s/compare", sname);
     if (ow < 0 || (size_t)ow > SS_RESULTS_PATH_MAX)
         return cli_usage_error(CMP, "--out: %d bytes long, over the limit of %d bytes", ow, SS_RESULTS_PATH_MAX);
-    if (ss_results_check_target(cm->odir, cm->force ? SS_RESULTS_REPLACE_ANY : 0, msg, sizeof msg) != 0)
-        return cli_usage_error(CMP, "%s%s", cm->out ? "--out: " : "", msg);
+    ssError te = {0};
+    if (ss_results_check_target(cm->odir, cm->force ? SS_RESULTS_REPLACE_ANY : 0, &te) != SS_OK)
+        return cli_usage_error(CMP, "%s%s", cm->out ? "--out: " : "", te.message);
 
 
     /* a cm->contact scenario: the engines against each other (the reference has no cm->contact) */
@@ -1042,14 +1045,12 @@ static json_t *compare_analyse(Compare *cm)
  * directory (committed whole) */
 static int compare_report(Compare *cm)
 {
-    char msg[1024];
     int rc = CLI_OK;
     /* output */
     ssResultsDir rd;
-    if (ss_results_begin_flags(&rd, cm->odir, cm->force ? SS_RESULTS_REPLACE_ANY : 0, msg, sizeof msg) != 0) {
-        rc = cli_failure(CMP, "%s", msg);
-        return rc;
-    }
+    ssError re = {0};
+    if (ss_results_begin_flags(&rd, cm->odir, cm->force ? SS_RESULTS_REPLACE_ANY : 0, &re) != SS_OK)
+        return cli_failure(CMP, "%s", re.message);
     {
         char rdir[1200];
         ss_results_path(&rd, "runs", rdir, sizeof rdir);
@@ -1221,7 +1222,7 @@ static int compare_report(Compare *cm)
         }
         runner_view_compare(&rd, &cm->sc, csv, lab, nv);
     }
-    if (ss_results_commit(&rd, msg, sizeof msg) != 0) return cli_failure(CMP, "%s", msg);
+    if (ss_results_commit(&rd, &re) != SS_OK) return cli_failure(CMP, "%s", re.message);
     if (!cm->quiet) fprintf(stderr, "subsim compare: %d runs compared; results in %s/\n", cm->nr, cm->odir);
     return rc;
 }

@@ -187,8 +187,9 @@ int cmd_run(int argc, char **argv)
         if (w < 0 || (size_t)w > SS_RESULTS_PATH_MAX)
             return cli_usage_error("run", "--out: the results directory name would be %d bytes long, over the limit of "
                                    "%d bytes", w, SS_RESULTS_PATH_MAX);
-        if (ss_results_check_target(dirs[k], rflags, msg, sizeof msg) != 0)
-            return cli_usage_error("run", "%s%s", out ? "--out: " : "", msg);
+        ssError te = {0};
+        if (ss_results_check_target(dirs[k], rflags, &te) != SS_OK)
+            return cli_usage_error("run", "%s%s", out ? "--out: " : "", te.message);
     }
 
     const volatile sig_atomic_t *stop = cli_install_signal_handlers();
@@ -261,8 +262,9 @@ int cmd_run(int argc, char **argv)
     if (all && plots) {
         const char *odir = dirs[ncond];
         ssResultsDir rd;
-        if (ss_results_begin_flags(&rd, odir, rflags, msg, sizeof msg) != 0) {
-            fprintf(stderr, "subsim run: %s\n", msg);
+        ssError re = {0};
+        if (ss_results_begin_flags(&rd, odir, rflags, &re) != SS_OK) {
+            fprintf(stderr, "subsim run: %s\n", re.message);
             return CLI_FAILURE;
         }
         char rel[3][128], lab[3][32];
@@ -281,15 +283,15 @@ int cmd_run(int argc, char **argv)
         ssRunPlotSpec ps = {pr, 3, sc.boat.n_tanks, names, title, desc, SS_SCENARIO_HAS_OBSTACLES(&sc),
                             {sc.obstacles.ice.enabled ? sc.env.sea_level_z + sc.obstacles.ice.underside_depth : (double)NAN,
                              sc.obstacles.seabed.enabled ? sc.env.sea_level_z + sc.obstacles.seabed.depth : (double)NAN}};
-        if (ss_plot_run_figures(&ps, rd.partial_dir, msg, sizeof msg) != 0) {
-            fprintf(stderr, "subsim run: overlaid plots not written: %s\n", msg);
+        if (ss_plot_run_figures(&ps, rd.partial_dir, &re) != SS_OK) {
+            fprintf(stderr, "subsim run: overlaid plots not written: %s\n", re.message);
             ss_results_abort(&rd);
             return CLI_FAILURE;
         }
         const char *vd[3] = {dirs[0], dirs[1], dirs[2]}, *vl[3] = {lab[0], lab[1], lab[2]};
         runner_view_dirs(&rd, vd, vl, 3); /* the three conditions overlaid in view.html */
-        if (ss_results_commit(&rd, msg, sizeof msg) != 0) {
-            fprintf(stderr, "subsim run: %s\n", msg);
+        if (ss_results_commit(&rd, &re) != SS_OK) {
+            fprintf(stderr, "subsim run: %s\n", re.message);
             return CLI_FAILURE;
         }
         if (!quiet) fprintf(stderr, "subsim run: overlaid plots in %s/\n", odir);

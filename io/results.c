@@ -103,18 +103,16 @@ static int dir_empty(const char *path)
     return empty;
 }
 
-int ss_results_check_target(const char *final_dir, unsigned flags, char *msg, size_t n)
+ssStatus ss_results_check_target(const char *final_dir, unsigned flags, ssError *err)
 {
     size_t len = strlen(final_dir);
     while (len > 1 && final_dir[len - 1] == '/') len--;
     if (len == 0) {
-        snprintf(msg, n, "the output directory name is empty");
-        return -1;
+        return ss_error_set(err, SS_ERR_INVALID, "out", "%s", "the output directory name is empty");
     }
     if (len > SS_RESULTS_PATH_MAX) {
-        snprintf(msg, n, "the output directory name is %zu bytes long, over the limit of %d bytes: '%.60s...'", len,
+        return ss_error_set(err, SS_ERR_INVALID, "out", "the output directory name is %zu bytes long, over the limit of %d bytes: '%.60s...'", len,
                  SS_RESULTS_PATH_MAX, final_dir);
-        return -1;
     }
     char d[SS_RESULTS_PATH_MAX + 1];
     memcpy(d, final_dir, len);
@@ -122,31 +120,26 @@ int ss_results_check_target(const char *final_dir, unsigned flags, char *msg, si
     const char *leaf = strrchr(d, '/');
     leaf = leaf ? leaf + 1 : d;
     if (!strcmp(d, "/") || !strcmp(leaf, ".") || !strcmp(leaf, "..")) {
-        snprintf(msg, n, "'%s' cannot be a results directory: name the directory itself (e.g. '%s%sresults')", d,
+        return ss_error_set(err, SS_ERR_INVALID, "out", "'%s' cannot be a results directory: name the directory itself (e.g. '%s%sresults')", d,
                  strcmp(d, "/") ? d : "", strcmp(d, "/") ? "/" : "");
-        return -1;
     }
     struct stat st;
     if (lstat(d, &st) != 0) {
-        if (errno == ENOENT || errno == ENOTDIR) return 0;
-        snprintf(msg, n, "cannot examine the output directory '%s': %s", d, strerror(errno));
-        return -1;
+        if (errno == ENOENT || errno == ENOTDIR) return SS_OK;
+        return ss_error_set(err, SS_ERR_IO, "out", "cannot examine the output directory '%s': %s", d, strerror(errno));
     }
     if (S_ISDIR(st.st_mode)) {
         char real[PATH_MAX];
         if (realpath(d, real) && holds_cwd(real)) {
-            snprintf(msg, n, "'%s' is the current directory or one of its parents: it cannot be replaced by results", d);
-            return -1;
+            return ss_error_set(err, SS_ERR_INVALID, "out", "'%s' is the current directory or one of its parents: it cannot be replaced by results", d);
         }
-        if (ss_results_is_marked(d) || (flags & SS_RESULTS_REPLACE_ANY) || dir_empty(d)) return 0;
-        snprintf(msg, n, "'%s' exists and is not a subsim results directory (it has no %s file): it is left as it is; "
+        if (ss_results_is_marked(d) || (flags & SS_RESULTS_REPLACE_ANY) || dir_empty(d)) return SS_OK;
+        return ss_error_set(err, SS_ERR_INVALID, "out", "'%s' exists and is not a subsim results directory (it has no %s file): it is left as it is; "
                  "choose a new directory, or pass --force to replace it and everything in it", d, SS_RESULTS_MARKER);
-        return -1;
     }
-    if (flags & SS_RESULTS_REPLACE_ANY) return 0;
-    snprintf(msg, n, "'%s' exists and is not a directory: it is left as it is; choose another name, or pass --force to "
+    if (flags & SS_RESULTS_REPLACE_ANY) return SS_OK;
+    return ss_error_set(err, SS_ERR_INVALID, "out", "'%s' exists and is not a directory: it is left as it is; choose another name, or pass --force to "
              "replace it", d);
-    return -1;
 }
 
 /* 1 when `name` is LEAF.partial-PID or LEAF.old-PID (with the PID into *pid). */
@@ -202,10 +195,11 @@ static int write_marker(const char *dir)
     return fclose(f) == 0 ? 0 : -1;
 }
 
-int ss_results_begin_flags(ssResultsDir *rd, const char *final_dir, unsigned flags, char *msg, size_t n)
+ssStatus ss_results_begin_flags(ssResultsDir *rd, const char *final_dir, unsigned flags, ssError *err)
 {
     memset(rd, 0, sizeof *rd);
-    if (ss_results_check_target(final_dir, flags, msg, n) != 0) return -1;
+    const ssStatus cs = ss_results_check_target(final_dir, flags, err);
+    if (cs != SS_OK) return cs;
     size_t len = strlen(final_dir);
     while (len > 1 && final_dir[len - 1] == '/') len--;
     memcpy(rd->final_dir, final_dir, len);
@@ -213,28 +207,25 @@ int ss_results_begin_flags(ssResultsDir *rd, const char *final_dir, unsigned fla
     rd->flags = flags;
     int k = snprintf(rd->partial_dir, sizeof rd->partial_dir, "%s.partial-%ld", rd->final_dir, (long)getpid());
     if (k < 0 || (size_t)k >= sizeof rd->partial_dir) {
-        snprintf(msg, n, "the output directory name '%.60s...' is too long", final_dir);
-        return -1;
+        return ss_error_set(err, SS_ERR_INVALID, "out", "the output directory name '%.60s...' is too long", final_dir);
     }
     char parent[SS_RESULTS_PATH_MAX + 1];
     parent_of(rd->final_dir, parent, sizeof parent);
     if (ss_mkdirs(parent) != 0) {
-        snprintf(msg, n, "cannot create the directory '%s': %s", parent, strerror(errno));
-        return -1;
+        return ss_error_set(err, SS_ERR_IO, "out", "cannot create the directory '%s': %s", parent, strerror(errno));
     }
     ss_results_clean_stale(rd->final_dir);
     struct stat st;
     if (lstat(rd->partial_dir, &st) == 0) rm_tree(rd->partial_dir);
     if (mkdir(rd->partial_dir, 0777) != 0 || write_marker(rd->partial_dir) != 0) {
-        snprintf(msg, n, "cannot create the output directory '%s': %s", rd->partial_dir, strerror(errno));
-        return -1;
+        return ss_error_set(err, SS_ERR_IO, "out", "cannot create the output directory '%s': %s", rd->partial_dir, strerror(errno));
     }
-    return 0;
+    return SS_OK;
 }
 
-int ss_results_begin(ssResultsDir *rd, const char *final_dir, char *msg, size_t n)
+ssStatus ss_results_begin(ssResultsDir *rd, const char *final_dir, ssError *err)
 {
-    return ss_results_begin_flags(rd, final_dir, 0, msg, n);
+    return ss_results_begin_flags(rd, final_dir, 0, err);
 }
 
 void ss_results_path(const ssResultsDir *rd, const char *name, char *out, size_t n)
@@ -281,7 +272,7 @@ static int swap_into_place(const char *from, const char *to, int *replaced)
     return rename(from, to);
 }
 
-int ss_results_commit(ssResultsDir *rd, char *msg, size_t n)
+ssStatus ss_results_commit(ssResultsDir *rd, ssError *err)
 {
     /* another process may commit into the same directory at the same time: each attempt checks
      * what is there now and swaps in one step; a lost race is simply retried */
@@ -289,23 +280,20 @@ int ss_results_commit(ssResultsDir *rd, char *msg, size_t n)
         struct stat st;
         if (lstat(rd->final_dir, &st) == 0 && !(rd->flags & SS_RESULTS_REPLACE_ANY) &&
             !(S_ISDIR(st.st_mode) && (ss_results_is_marked(rd->final_dir) || dir_empty(rd->final_dir)))) {
-            snprintf(msg, n, "'%s' appeared during the run and is not a subsim results directory: it is left as it "
+            return ss_error_set(err, SS_ERR_IO, "out", "'%s' appeared during the run and is not a subsim results directory: it is left as it "
                      "is; the results are in '%s'", rd->final_dir, rd->partial_dir);
-            return -1;
         }
         int replaced = 0;
         if (swap_into_place(rd->partial_dir, rd->final_dir, &replaced) == 0) {
             if (replaced && rm_tree(rd->partial_dir) != 0 && errno != ENOENT) {
-                snprintf(msg, n, "the results are in '%s', but the previous ones, moved to '%s', could not be removed: "
+                return ss_error_set(err, SS_ERR_IO, "out", "the results are in '%s', but the previous ones, moved to '%s', could not be removed: "
                          "%s", rd->final_dir, rd->partial_dir, strerror(errno));
-                return -1;
             }
-            return 0;
+            return SS_OK;
         }
         if (errno != EEXIST && errno != ENOTEMPTY && errno != ENOENT) break;
     }
-    snprintf(msg, n, "cannot move '%s' to '%s': %s", rd->partial_dir, rd->final_dir, strerror(errno));
-    return -1;
+    return ss_error_set(err, SS_ERR_IO, "out", "cannot move '%s' to '%s': %s", rd->partial_dir, rd->final_dir, strerror(errno));
 }
 
 void ss_results_abort(ssResultsDir *rd)

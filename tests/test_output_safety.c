@@ -380,13 +380,12 @@ static void test_concurrent(void)
         pids[i] = fork();
         if (pids[i] == 0) {
             ssResultsDir rd;
-            char m[1200];
-            if (ss_results_begin(&rd, dir, m, sizeof m) != 0) _exit(3);
+            if (ss_results_begin(&rd, dir, NULL) != SS_OK) _exit(3);
             FILE *f = ss_results_open(&rd, "data.txt");
             if (!f) _exit(4);
             fprintf(f, "writer %d complete\n", i);
             if (fclose(f) != 0) _exit(5);
-            _exit(ss_results_commit(&rd, m, sizeof m) == 0 ? 0 : 6);
+            _exit(ss_results_commit(&rd, NULL) == SS_OK ? 0 : 6);
         }
     }
     int bad = 0;

@@ -99,15 +99,14 @@ static void first_log_line(const char *dir, char *out, size_t n)
     fclose(f);
 }
 
-int ss_gnuplot_run(const char *dir, const char *script, const char *const *outputs, int n_outputs, char *msg,
-                   size_t n)
+ssStatus ss_gnuplot_run(const char *dir, const char *script, const char *const *outputs, int n_outputs,
+                        ssError *err)
 {
     /* everything the child needs is prepared before fork (only async-signal-safe calls after) */
     char *const argv[] = {(char *)"gnuplot", (char *)script, NULL};
     pid_t pid = fork();
     if (pid < 0) {
-        snprintf(msg, n, "cannot start gnuplot: %s", strerror(errno));
-        return -1;
+        return ss_error_set(err, SS_ERR_IO, "plots", "cannot start gnuplot: %s", strerror(errno));
     }
     if (pid == 0) {
         if (chdir(dir) != 0) _exit(126);
@@ -124,42 +123,40 @@ int ss_gnuplot_run(const char *dir, const char *script, const char *const *outpu
     int st = 0;
     while (waitpid(pid, &st, 0) < 0) {
         if (errno != EINTR) {
-            snprintf(msg, n, "waiting for gnuplot: %s", strerror(errno));
-            return -1;
+            return ss_error_set(err, SS_ERR_IO, "plots", "waiting for gnuplot: %s", strerror(errno));
         }
     }
     char line[300];
     first_log_line(dir, line, sizeof line);
-    int rc = 0;
+    ssStatus rc = SS_OK;
     if (WIFSIGNALED(st)) {
-        snprintf(msg, n, "gnuplot was killed by signal %d%s%s", WTERMSIG(st), line[0] ? ": " : "", line);
-        rc = -1;
+        rc = ss_error_set(err, SS_ERR_IO, "plots", "gnuplot was killed by signal %d%s%s", WTERMSIG(st),
+                          line[0] ? ": " : "", line);
     } else if (WEXITSTATUS(st) == 127) {
-        snprintf(msg, n, "gnuplot is not installed or not on PATH (Debian: apt-get install gnuplot-nox; or use "
-                 "--no-plots)");
-        rc = -1;
+        rc = ss_error_set(err, SS_ERR_IO, "plots", "%s",
+                          "gnuplot is not installed or not on PATH (Debian: apt-get install gnuplot-nox; or use "
+                          "--no-plots)");
     } else if (WEXITSTATUS(st) != 0) {
-        snprintf(msg, n, "gnuplot failed (exit status %d)%s%s", WEXITSTATUS(st), line[0] ? ": " : "", line);
-        rc = -1;
+        rc = ss_error_set(err, SS_ERR_IO, "plots", "gnuplot failed (exit status %d)%s%s", WEXITSTATUS(st),
+                          line[0] ? ": " : "", line);
     }
     char p[1400];
     for (int i = 0; i < n_outputs; i++) {
         snprintf(p, sizeof p, "%s/%s", dir, outputs[i]);
         if (!ss_png_complete(p)) {
-            if (rc == 0)
-                snprintf(msg, n, "%s is incomplete or missing (disk full?)%s%s", outputs[i], line[0] ? "; gnuplot: " : "",
-                         line);
-            rc = -1;
+            if (rc == SS_OK)
+                rc = ss_error_set(err, SS_ERR_IO, "plots", "%s is incomplete or missing (disk full?)%s%s", outputs[i],
+                                  line[0] ? "; gnuplot: " : "", line);
         }
     }
-    if (rc != 0) {
+    if (rc != SS_OK) {
         for (int i = 0; i < n_outputs; i++) {
             snprintf(p, sizeof p, "%s/%s", dir, outputs[i]);
             if (!ss_png_complete(p)) remove(p);
         }
-        return -1;
+        return rc;
     }
     snprintf(p, sizeof p, "%s/gnuplot.log", dir);
     remove(p);
-    return 0;
+    return SS_OK;
 }

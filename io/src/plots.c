@@ -61,14 +61,11 @@ static void file_arg(FILE *g, const char *dir, const char *file)
     ss_gp_fputq(g, p);
 }
 
-static int gp_close(FILE *g, const char *script, char *msg, size_t n)
+static ssStatus gp_close(FILE *g, const char *script, ssError *err)
 {
     int bad = ferror(g);
-    if (fclose(g) != 0 || bad) {
-        snprintf(msg, n, "cannot write %s: %s", script, strerror(errno));
-        return -1;
-    }
-    return 0;
+    if (fclose(g) != 0 || bad) return ss_error_set(err, SS_ERR_IO, "plots", "cannot write %s: %s", script, strerror(errno));
+    return SS_OK;
 }
 
 /* ---- run plots ---- */
@@ -171,15 +168,12 @@ static void contact_figure(FILE *g, const ssRunPlotSpec *s)
     fputs("\nset yrange [*:*] noreverse\nunset multiplot\nset lmargin\nset rmargin\n", g);
 }
 
-int ss_plot_run_figures(const ssRunPlotSpec *s, const char *out_dir, char *msg, size_t n)
+ssStatus ss_plot_run_figures(const ssRunPlotSpec *s, const char *out_dir, ssError *err)
 {
     char script[1300];
     snprintf(script, sizeof script, "%s/plots.gp", out_dir);
     FILE *g = fopen(script, "w");
-    if (!g) {
-        snprintf(msg, n, "cannot write %s: %s", script, strerror(errno));
-        return -1;
-    }
+    if (!g) return ss_error_set(err, SS_ERR_IO, "plots", "cannot write %s: %s", script, strerror(errno));
     fprintf(g, "# gnuplot script written by subsim; run: gnuplot plots.gp (in this directory)\n"
                "set datafile separator ','\nset grid\n"
                "set terminal pngcairo size 1600,1100 font 'Sans,10' noenhanced\n");
@@ -211,13 +205,14 @@ int ss_plot_run_figures(const ssRunPlotSpec *s, const char *out_dir, char *msg, 
     panel(g, s, "trajectory.csv", 19, "kg m^2", "boat Iyy about its CG", 0);
     fputs("unset multiplot\n", g);
     if (s->contact) contact_figure(g, s);
-    if (gp_close(g, script, msg, n) != 0) return -1;
+    const ssStatus st = gp_close(g, script, err);
+    if (st != SS_OK) return st;
     const char *outs[3] = {"fig13_tanks.png", "fig14_motions.png", "contact.png"};
-    return ss_gnuplot_run(out_dir, "plots.gp", outs, s->contact ? 3 : 2, msg, n);
+    return ss_gnuplot_run(out_dir, "plots.gp", outs, s->contact ? 3 : 2, err);
 }
 
-int ss_plot_runs(const ssPlotRun *runs, int n_runs, int n_tanks, const char *tank_names[], const char *out_dir,
-                 const char *title, char *msg, size_t n)
+ssStatus ss_plot_runs(const ssPlotRun *runs, int n_runs, int n_tanks, const char *tank_names[], const char *out_dir,
+                      const char *title, ssError *err)
 {
     ssRunPlotSpec s;
     memset(&s, 0, sizeof s);
@@ -227,7 +222,7 @@ int ss_plot_runs(const ssPlotRun *runs, int n_runs, int n_tanks, const char *tan
     s.tank_names = tank_names;
     s.title = title;
     s.obstacle_depth_m[0] = s.obstacle_depth_m[1] = NAN;
-    return ss_plot_run_figures(&s, out_dir, msg, n);
+    return ss_plot_run_figures(&s, out_dir, err);
 }
 
 /* ---- comparison plots ---- */
@@ -440,20 +435,16 @@ static int cmp_error_vs_dt(FILE *g, const ssComparePlotSpec *s, const char *out_
     return 1;
 }
 
-int ss_plot_compare(const ssComparePlotSpec *s, const char *out_dir, char *msg, size_t n)
+ssStatus ss_plot_compare(const ssComparePlotSpec *s, const char *out_dir, ssError *err)
 {
     int any_pos[SS_COMPARE_PLOT_NQ];
-    if (write_diffs(s, out_dir, any_pos) != 0) {
-        snprintf(msg, n, "cannot write the plot data in %s/plotdata: %s", out_dir, strerror(errno));
-        return -1;
-    }
+    if (write_diffs(s, out_dir, any_pos) != 0)
+        return ss_error_set(err, SS_ERR_IO, "plots", "cannot write the plot data in %s/plotdata: %s", out_dir,
+                            strerror(errno));
     char script[1300];
     snprintf(script, sizeof script, "%s/compare.gp", out_dir);
     FILE *g = fopen(script, "w");
-    if (!g) {
-        snprintf(msg, n, "cannot write %s: %s", script, strerror(errno));
-        return -1;
-    }
+    if (!g) return ss_error_set(err, SS_ERR_IO, "plots", "cannot write %s: %s", script, strerror(errno));
     fputs("# subsim compare: overlay, difference and error-vs-dt plots (run: gnuplot compare.gp, in this directory)\n"
           "set terminal pngcairo size 1300,900 font 'Sans,10' noenhanced\nset datafile separator ','\nset grid\n", g);
     palette(g);
@@ -462,14 +453,14 @@ int ss_plot_compare(const ssComparePlotSpec *s, const char *out_dir, char *msg, 
     int evd = cmp_error_vs_dt(g, s, out_dir);
     if (evd < 0) {
         fclose(g);
-        snprintf(msg, n, "cannot write %s/error_vs_dt.dat: %s", out_dir, strerror(errno));
-        return -1;
+        return ss_error_set(err, SS_ERR_IO, "plots", "cannot write %s/error_vs_dt.dat: %s", out_dir, strerror(errno));
     }
-    if (gp_close(g, script, msg, n) != 0) return -1;
+    const ssStatus st = gp_close(g, script, err);
+    if (st != SS_OK) return st;
     const char *outs[SS_COMPARE_PLOT_NQ + 2];
     int no = 0;
     for (int q = 0; q < SS_COMPARE_PLOT_NQ; q++) outs[no++] = CMP_PNG[q];
     if (s->contact) outs[no++] = CMP_PNG[SS_COMPARE_PLOT_NQ];
     if (evd > 0) outs[no++] = "error_vs_dt.png";
-    return ss_gnuplot_run(out_dir, "compare.gp", outs, no, msg, n);
+    return ss_gnuplot_run(out_dir, "compare.gp", outs, no, err);
 }

@@ -183,10 +183,10 @@ static ssStatus write_plots(const ssScenario *sc, const ssRunOptions *opt, const
     ssRunPlotSpec ps = {&pr, 1, sc->boat.n_tanks, names, sc->name, opt->description, SS_SCENARIO_HAS_OBSTACLES(sc),
                         {sc->obstacles.ice.enabled ? sc->env.sea_level_z + sc->obstacles.ice.underside_depth : (double)NAN,
                          sc->obstacles.seabed.enabled ? sc->env.sea_level_z + sc->obstacles.seabed.depth : (double)NAN}};
-    char pm[600];
-    if (ss_plot_run_figures(&ps, dir, pm, sizeof pm) == 0) return SS_OK;
+    ssError pe = {0};
+    if (ss_plot_run_figures(&ps, dir, &pe) == SS_OK) return SS_OK;
     return ss_error_set(err, SS_ERR_IO, "plots", "plots not written: %.200s (the CSV files and summary.json are complete; "
-                        "--no-plots skips the plots)", pm);
+                        "--no-plots skips the plots)", pe.message);
 }
 
 static void writer_close_all(ResultsWriter *w)
@@ -207,9 +207,9 @@ static ssStatus run_to_dir(ssRunEngine *e, const ssScenario *sc, const ssRunOpti
     ResultsWriter w;
     memset(&w, 0, sizeof w);
     w.sc = sc;
-    char msg[512];
-    if (ss_results_begin_flags(&w.rd, opt->out_dir, opt->force ? SS_RESULTS_REPLACE_ANY : 0, msg, sizeof msg) != 0)
-        return ss_error_set(err, SS_ERR_IO, "out", "%s", msg);
+    ssError re = {0}; /* every results-directory failure is SS_ERR_IO here, whatever its cause */
+    if (ss_results_begin_flags(&w.rd, opt->out_dir, opt->force ? SS_RESULTS_REPLACE_ANY : 0, &re) != SS_OK)
+        return ss_error_set(err, SS_ERR_IO, "out", "%s", re.message);
     w.ft = ss_results_open(&w.rd, "trajectory.csv");
     w.fk = ss_results_open(&w.rd, "tanks.csv");
     const int contact = SS_SCENARIO_HAS_OBSTACLES(sc);
@@ -221,6 +221,7 @@ static ssStatus run_to_dir(ssRunEngine *e, const ssScenario *sc, const ssRunOpti
     }
     ss_write_trajectory_header(w.ft);
     ss_write_tanks_header(w.fk);
+    char msg[512];
     if (run_view_begin(&w.view, &w.rd, sc, opt, ss_run_backend_has_contact(ss_run_engine_backend(e)), msg, sizeof msg) != 0) {
         st = ss_error_set(err, SS_ERR_IO, "out", "%s", msg);
         goto abort;
@@ -254,7 +255,7 @@ static ssStatus run_to_dir(ssRunEngine *e, const ssScenario *sc, const ssRunOpti
         run_view_finish(&w.rd, sc, slash ? slash + 1 : w.rd.final_dir);
     }
     /* a failed run keeps its (complete) files too: they end at the last good state */
-    if (ss_results_commit(&w.rd, msg, sizeof msg) != 0) return ss_error_set(err, SS_ERR_IO, "out", "%s", msg);
+    if (ss_results_commit(&w.rd, &re) != SS_OK) return ss_error_set(err, SS_ERR_IO, "out", "%s", re.message);
     return st;
 abort:
     writer_close_all(&w);

@@ -15,6 +15,8 @@
 #include <stddef.h>
 #include <stdio.h>
 
+#include "subsim/base.h"
+
 #ifdef __cplusplus
 extern "C" {
 #endif
@@ -29,10 +31,11 @@ void ss_gp_fputq(FILE *f, const char *s);
 
 /** Runs `gnuplot SCRIPT` with dir as its working directory (no shell), stdout discarded,
  *  stderr into dir/gnuplot.log (removed on success), then checks that each of the n_outputs
- *  PNG files (names relative to dir) is complete. 0 on success; else -1 with a message (gnuplot
- *  missing, killed, failed with its first error line, or an incomplete PNG, which is removed). */
-int ss_gnuplot_run(const char *dir, const char *script, const char *const *outputs, int n_outputs, char *msg,
-                   size_t msg_size);
+ *  PNG files (names relative to dir) is complete. SS_OK; else SS_ERR_IO with err->field "plots"
+ *  and a message (gnuplot missing, killed, failed with its first error line, or an incomplete
+ *  PNG, which is removed). err may be NULL. */
+ssStatus ss_gnuplot_run(const char *dir, const char *script, const char *const *outputs, int n_outputs,
+                        ssError *err);
 
 /** 1 when the file is a complete PNG (its signature, and an IEND chunk at its end). */
 int ss_png_complete(const char *path);
@@ -61,12 +64,12 @@ typedef struct ssRunPlotSpec {
  *  Izz of each tank, legends with the scenario's tank names), fig14_motions.png (surge, sway,
  *  heave, roll, pitch, yaw, depth, mass, Iyy), and for a contact run contact.png (the contact
  *  force on a log axis with the net buoyancy, and the depth of O beside the obstacles'). A single
- *  run gets no legend of one entry. 0, or -1 with a message. */
-int ss_plot_run_figures(const ssRunPlotSpec *spec, const char *out_dir, char *msg, size_t msg_size);
+ *  run gets no legend of one entry. SS_OK, or SS_ERR_IO (err->field "plots") with a message. */
+ssStatus ss_plot_run_figures(const ssRunPlotSpec *spec, const char *out_dir, ssError *err);
 
 /** ss_plot_run_figures() of free runs, without a description (the earlier API). */
-int ss_plot_runs(const ssPlotRun *runs, int n_runs, int n_tanks, const char *tank_names[], const char *out_dir,
-                 const char *title, char *msg, size_t msg_size);
+ssStatus ss_plot_runs(const ssPlotRun *runs, int n_runs, int n_tanks, const char *tank_names[], const char *out_dir,
+                      const char *title, ssError *err);
 
 /** One run of a comparison. */
 typedef struct ssComparePlotRun {
@@ -114,8 +117,8 @@ typedef struct ssComparePlotSpec {
  *  roll.png, yaw.png, surge.png (each: the runs over the reference, and beside it log |Δ| from
  *  the reference against t per run), contact_force.png (contact: log axis, net buoyancy line),
  *  error_vs_dt.png (max |Δz| against dt, log axes, a marker per pair, guide slopes of order 1, 2
- *  and 4, the ground truth's accuracy floor). 0, or -1 with a message. */
-int ss_plot_compare(const ssComparePlotSpec *spec, const char *out_dir, char *msg, size_t msg_size);
+ *  and 4, the ground truth's accuracy floor). SS_OK, or SS_ERR_IO (err->field "plots"). */
+ssStatus ss_plot_compare(const ssComparePlotSpec *spec, const char *out_dir, ssError *err);
 
 #ifdef __cplusplus
 }

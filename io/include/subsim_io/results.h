@@ -28,7 +28,7 @@ extern "C" {
  *  directory or one of its parents, `/`, and names ending in `.` or `..` are refused. After an
  *  interruption the partial directory stays, clearly named; the next ss_results_begin() on the
  *  same `DIR` removes the `DIR.partial-PID` and `DIR.old-PID` of processes that are gone.
- *  The functions below report errors as -1 with a message. */
+ *  The functions below report errors as an ssStatus with an ssError (subsim/base.h). */
 typedef struct ssResultsDir {
     /** the directory the results end up in (`DIR`), NUL-terminated */
     char final_dir[SS_RESULTS_PATH_MAX + 1];
@@ -38,27 +38,31 @@ typedef struct ssResultsDir {
     unsigned flags;
 } ssResultsDir;
 
-/** Whether final_dir may receive results: 0 when it does not exist, is empty or is a subsim
+/** Whether final_dir may receive results: SS_OK when it does not exist, is empty or is a subsim
  *  results directory (or flags has SS_RESULTS_REPLACE_ANY and it is neither `/` nor the current
- *  directory or a parent of it), else -1 with a message (names over SS_RESULTS_PATH_MAX bytes
- *  too). Called by ss_results_begin_flags(); a caller checks early with it before a long run. */
-int ss_results_check_target(const char *final_dir, unsigned flags, char *msg, size_t msg_size);
+ *  directory or a parent of it); else SS_ERR_INVALID (the name refused, names over
+ *  SS_RESULTS_PATH_MAX bytes too) or SS_ERR_IO (it cannot be examined), with err->field "out"
+ *  and a message naming the directory. Called by ss_results_begin_flags(); a caller checks
+ *  early with it before a long run. err may be NULL. */
+ssStatus ss_results_check_target(const char *final_dir, unsigned flags, ssError *err);
 /** 1 when dir holds the SS_RESULTS_MARKER file. */
 int ss_results_is_marked(const char *dir);
 /** Removes `DIR.partial-PID` and `DIR.old-PID` beside final_dir whose process no longer
  *  exists; returns how many were removed. */
 int ss_results_clean_stale(const char *final_dir);
-/** Creates the parent directories and the partial directory. 0 on success, else -1 with a
- *  message in msg. flags: 0 or SS_RESULTS_REPLACE_ANY. */
-int ss_results_begin_flags(ssResultsDir *rd, const char *final_dir, unsigned flags, char *msg, size_t msg_size);
+/** Creates the parent directories and the partial directory. SS_OK, or the error of
+ *  ss_results_check_target(), or SS_ERR_IO (a directory could not be created), err->field
+ *  "out". flags: 0 or SS_RESULTS_REPLACE_ANY. */
+ssStatus ss_results_begin_flags(ssResultsDir *rd, const char *final_dir, unsigned flags, ssError *err);
 /** ss_results_begin_flags() with flags 0. */
-int ss_results_begin(ssResultsDir *rd, const char *final_dir, char *msg, size_t msg_size);
+ssStatus ss_results_begin(ssResultsDir *rd, const char *final_dir, ssError *err);
 /** Opens a file in the partial directory for writing (NULL if the path would be too long). */
 FILE *ss_results_open(const ssResultsDir *rd, const char *name);
 /** Full path of a file in the partial directory (empty if it does not fit). */
 void ss_results_path(const ssResultsDir *rd, const char *name, char *out, size_t out_size);
-/** Moves the partial directory into place. 0 on success, else -1 with a message. */
-int ss_results_commit(ssResultsDir *rd, char *msg, size_t msg_size);
+/** Moves the partial directory into place. SS_OK, else SS_ERR_IO with err->field "out" and a
+ *  message saying where the results are. */
+ssStatus ss_results_commit(ssResultsDir *rd, ssError *err);
 /** Removes the partial directory and its files. */
 void ss_results_abort(ssResultsDir *rd);
 
