@@ -40,11 +40,11 @@ int cmd_export(int argc, char **argv)
         dir = argv[i];
     }
     if (!dir || !out) return cli_usage_error("export", "usage: subsim export DIR --gltf FILE.glb");
-    char msg[1400];
-    int rc = ss_view_export_glb(dir, out, msg, sizeof msg);
-    if (rc != 0) {
-        fprintf(stderr, "subsim export: %s\n", msg);
-        return rc == 2 ? CLI_USAGE : CLI_FAILURE;
+    ssError err = {0};
+    const ssStatus st = ss_view_export_glb(dir, out, &err);
+    if (st != SS_OK) {
+        fprintf(stderr, "subsim export: %s\n", err.message);
+        return st == SS_ERR_INVALID ? CLI_USAGE : CLI_FAILURE;
     }
     fprintf(stderr, "subsim export: %s\n", out);
     return CLI_OK;

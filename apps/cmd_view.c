@@ -66,11 +66,11 @@ int cmd_view(int argc, char **argv)
         while (l > 0 && runs[0].dir[l - 1] != '/') l--;
         snprintf(path, sizeof path, "%.*sview.html", (int)l, runs[0].dir);
     }
-    char msg[1400];
-    int rc = ss_view_write_html(runs, n, NULL, path, msg, sizeof msg);
-    if (rc != 0) {
-        fprintf(stderr, "subsim view: %s\n", msg);
-        return rc == 2 ? CLI_USAGE : CLI_FAILURE;
+    ssError err = {0};
+    const ssStatus st = ss_view_write_html(runs, n, NULL, path, &err);
+    if (st != SS_OK) {
+        fprintf(stderr, "subsim view: %s\n", err.message);
+        return st == SS_ERR_INVALID ? CLI_USAGE : CLI_FAILURE;
     }
     fprintf(stderr, "subsim view: %s\n", path);
     return CLI_OK;

@@ -7,10 +7,11 @@
 
 static int write_scene(const ssResultsDir *rd, const ssScenario *sc, const char *who)
 {
-    char path[1300], msg[1400];
+    char path[1300];
+    ssError ve = {0};
     ss_results_path(rd, "scene.json", path, sizeof path);
-    if (ss_view_write_scene(sc, path, msg, sizeof msg) != 0) {
-        fprintf(stderr, "subsim %s: warning: %s\n", who, msg);
+    if (ss_view_write_scene(sc, path, &ve) != SS_OK) {
+        fprintf(stderr, "subsim %s: warning: %s\n", who, ve.message);
         return -1;
     }
     if (!ss_view_available()) {
@@ -32,10 +33,11 @@ void runner_view_compare(const ssResultsDir *rd, const ssScenario *sc, const cha
         r[i].label = labels[i];
         r[i].trajectory = csv[i];
     }
-    char path[1300], msg[1400];
+    char path[1300];
+    ssError ve = {0};
     ss_results_path(rd, "view.html", path, sizeof path);
-    if (ss_view_write_html(r, n, NULL, path, msg, sizeof msg) != 0)
-        fprintf(stderr, "subsim compare: warning: view.html not written: %s\n", msg);
+    if (ss_view_write_html(r, n, NULL, path, &ve) != SS_OK)
+        fprintf(stderr, "subsim compare: warning: view.html not written: %s\n", ve.message);
 }
 
 void runner_view_dirs(const ssResultsDir *rd, const char *const *dirs, const char *const *labels, int n)
@@ -47,8 +49,9 @@ void runner_view_dirs(const ssResultsDir *rd, const char *const *dirs, const cha
         r[i].label = labels[i];
         r[i].trajectory = NULL;
     }
-    char path[1300], msg[1400];
+    char path[1300];
+    ssError ve = {0};
     ss_results_path(rd, "view.html", path, sizeof path);
-    if (ss_view_write_html(r, n, NULL, path, msg, sizeof msg) != 0)
-        fprintf(stderr, "subsim run: warning: view.html not written: %s\n", msg);
+    if (ss_view_write_html(r, n, NULL, path, &ve) != SS_OK)
+        fprintf(stderr, "subsim run: warning: view.html not written: %s\n", ve.message);
 }

@@ -87,10 +87,11 @@ int run_view_close(RunView *v)
 
 void run_view_finish(const ssResultsDir *rd, const ssScenario *sc, const char *label)
 {
-    char path[1300], msg[1400];
+    char path[1300];
+    ssError ve = {0};
     ss_results_path(rd, "scene.json", path, sizeof path);
-    if (ss_view_write_scene(sc, path, msg, sizeof msg) != 0) {
-        fprintf(stderr, "subsim run: warning: %s\n", msg);
+    if (ss_view_write_scene(sc, path, &ve) != SS_OK) {
+        fprintf(stderr, "subsim run: warning: %s\n", ve.message);
         return;
     }
     if (!ss_view_available()) {
@@ -100,6 +101,6 @@ void run_view_finish(const ssResultsDir *rd, const ssScenario *sc, const char *l
     }
     ssViewRun r = {rd->partial_dir, label, NULL};
     ss_results_path(rd, "view.html", path, sizeof path);
-    if (ss_view_write_html(&r, 1, NULL, path, msg, sizeof msg) != 0)
-        fprintf(stderr, "subsim run: warning: view.html not written: %s\n", msg);
+    if (ss_view_write_html(&r, 1, NULL, path, &ve) != SS_OK)
+        fprintf(stderr, "subsim run: warning: view.html not written: %s\n", ve.message);
 }

@@ -310,7 +310,7 @@ static int write_glb(const char *path, const char *js, const Glb *g, char *msg, 
     return vw_write_atomic(path, parts, sizes, 5, msg, mn);
 }
 
-int ss_view_export_glb(const char *dir, const char *out_path, char *msg, size_t mn)
+static int export_glb(const char *dir, const char *out_path, char *msg, size_t mn)
 {
     char sp[1200];
     snprintf(sp, sizeof sp, "%s/scene.json", dir);
@@ -419,4 +419,10 @@ int ss_view_export_glb(const char *dir, const char *out_path, char *msg, size_t 
     free(js);
     free(g.bin);
     return rc;
+}
+
+ssStatus ss_view_export_glb(const char *dir, const char *out_path, ssError *err)
+{
+    char msg[1400] = "";
+    return vw_status(export_glb(dir, out_path, msg, sizeof msg), msg, err);
 }

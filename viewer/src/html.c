@@ -143,14 +143,14 @@ static int split_template(const char *tpl, const char *part[4], size_t len[4])
     return 0;
 }
 
-int ss_view_write_html(const ssViewRun *runs, int n, const char *scene_json, const char *out_path, char *msg,
-                       size_t mn)
+ssStatus vw_status(int rc, const char *msg, ssError *err)
 {
-    if (!vw_have_three) {
-        snprintf(msg, mn, "this subsim was built without three.js (install Debian's libjs-three, "
-                          "/usr/share/javascript/three/three.min.js, and rebuild): cannot write %s", out_path);
-        return 1;
-    }
+    if (rc == 0) return SS_OK;
+    return ss_error_set(err, rc == 2 ? SS_ERR_INVALID : SS_ERR_IO, "view", "%s", msg);
+}
+
+static int write_html(const ssViewRun *runs, int n, const char *scene_json, const char *out_path, char *msg, size_t mn)
+{
     if (n < 1 || n > 16) {
         snprintf(msg, mn, "%d runs: a page shows 1 to 16", n);
         return 2;
@@ -201,4 +201,14 @@ int ss_view_write_html(const ssViewRun *runs, int n, const char *scene_json, con
     rc = vw_write_atomic(out_path, parts, sizes, 7, msg, mn);
     free(data);
     return rc;
+}
+
+ssStatus ss_view_write_html(const ssViewRun *runs, int n, const char *scene_json, const char *out_path, ssError *err)
+{
+    if (!vw_have_three)
+        return ss_error_set(err, SS_ERR_UNSUPPORTED, "view",
+                            "this subsim was built without three.js (install Debian's libjs-three, "
+                            "/usr/share/javascript/three/three.min.js, and rebuild): cannot write %s", out_path);
+    char msg[1400] = "";
+    return vw_status(write_html(runs, n, scene_json, out_path, msg, sizeof msg), msg, err);
 }

@@ -158,16 +158,13 @@ json_t *vw_scene_json(const ssScenario *sc)
     return o;
 }
 
-int ss_view_write_scene(const ssScenario *sc, const char *path, char *msg, size_t mn)
+ssStatus ss_view_write_scene(const ssScenario *sc, const char *path, ssError *err)
 {
     json_t *o = vw_scene_json(sc);
     int rc = json_dump_file(o, path, JSON_INDENT(1) | JSON_REAL_PRECISION(10) | JSON_PRESERVE_ORDER);
     json_decref(o);
-    if (rc != 0) {
-        snprintf(msg, mn, "cannot write %s", path);
-        return 1;
-    }
-    return 0;
+    if (rc != 0) return ss_error_set(err, SS_ERR_IO, "view", "cannot write %s", path);
+    return SS_OK;
 }
 
 void ss_view_bodies_header(FILE *f) { fputs("t_s,body,name,x_m,y_m,z_m,qw,qx,qy,qz\n", f); }

@@ -60,6 +60,9 @@ json_t *vw_scene_json(const ssScenario *sc);
 json_t *vw_load_json(const char *path, char *msg, size_t mn);
 /* Writes size bytes at data to path atomically (path.tmp-PID, renamed). 0 or 1 (msg). */
 int vw_write_atomic(const char *path, const void *const *parts, const size_t *sizes, int nparts, char *msg, size_t mn);
+/* The public functions' status from the internal result: 0 SS_OK, 2 (bad input) SS_ERR_INVALID,
+ * else SS_ERR_IO; err->field "view", the message msg. */
+ssStatus vw_status(int rc, const char *msg, ssError *err);
 
 /* The embedded page sources (view_assets.c, generated at build time). */
 extern const unsigned char vw_three_js[];

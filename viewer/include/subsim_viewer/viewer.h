@@ -30,8 +30,9 @@ extern "C" {
 /** 1 if three.js was found at build time and is embedded (view.html can be written), else 0. */
 int ss_view_available(void);
 
-/** Writes scene.json (format "subsim-scene/1") for the scenario to `path`. */
-int ss_view_write_scene(const ssScenario *sc, const char *path, char *msg, size_t mn);
+/** Writes scene.json (format "subsim-scene/1") for the scenario to `path`. SS_OK, or
+ *  SS_ERR_IO (err->field "view"; err may be NULL). */
+ssStatus ss_view_write_scene(const ssScenario *sc, const char *path, ssError *err);
 
 /** One run of a page: its results directory and a label (NULL: the directory's name).
  *  trajectory: the trajectory file inside dir (NULL: "trajectory.csv"; compare's runs/<run>.csv
@@ -45,14 +46,16 @@ typedef struct ssViewRun {
 } ssViewRun;
 
 /** Writes the page for runs[0..n-1] (n 1..16) to out_path (atomically: a temporary file
- *  renamed). The geometry comes from scene_json (NULL: runs[0].dir/scene.json). 1 with a clear
- *  message when three.js was not available at build time. */
-int ss_view_write_html(const ssViewRun *runs, int n, const char *scene_json, const char *out_path, char *msg,
-                       size_t mn);
+ *  renamed). The geometry comes from scene_json (NULL: runs[0].dir/scene.json). SS_OK;
+ *  SS_ERR_INVALID for bad input (n out of range, a malformed scene.json or CSV file: the message
+ *  names the file and line), SS_ERR_UNSUPPORTED when three.js was not available at build time,
+ *  SS_ERR_IO when a file cannot be read or written; err->field "view" (err may be NULL). */
+ssStatus ss_view_write_html(const ssViewRun *runs, int n, const char *scene_json, const char *out_path, ssError *err);
 
 /** Writes the run in `dir` (trajectory.csv, scene.json, bodies.csv if present) as an animated
- *  glTF 2.0 binary to out_path (atomically). */
-int ss_view_export_glb(const char *dir, const char *out_path, char *msg, size_t mn);
+ *  glTF 2.0 binary to out_path (atomically). SS_OK, SS_ERR_INVALID (bad input files, named with
+ *  their line) or SS_ERR_IO; err->field "view" (err may be NULL). */
+ssStatus ss_view_export_glb(const char *dir, const char *out_path, ssError *err);
 
 /** bodies.csv: t_s,body,name,x_m,y_m,z_m,qw,qx,qy,qz (NED position of the body's centre and the
  *  quaternion of its rotation from its level-at-rest axes to NED). */
