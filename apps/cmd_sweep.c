@@ -276,10 +276,10 @@ int cmd_sweep(int argc, char **argv)
                 comm.size > 1 ? comm.size : a.jobs, comm.size > 1 ? "MPI ranks" : a.jobs > 1 ? "worker processes" : "worker",
                 out);
     ssSweepStats st;
-    char msg[1200];
-    rc = ss_sweep_execute(sw, &comm, &eo, &st, msg, sizeof msg);
+    ssError xe = {0};
+    rc = ss_run_exit_code(ss_sweep_execute(sw, &comm, &eo, &st, &xe));
     if (comm.rank == 0) {
-        if (rc != 0) fprintf(stderr, "subsim sweep: %s\n", msg);
+        if (rc != 0) fprintf(stderr, "subsim sweep: %s\n", xe.message);
         else if (!a.quiet)
             fprintf(stderr, "subsim sweep: %d runs (ok %d, failed %d, bad_input %d; %d reused, %d run) in %.2f s -> %s/\n",
                     st.runs, st.ok, st.failed, st.bad_input, st.reused, st.executed, st.wall_s, out);

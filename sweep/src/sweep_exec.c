@@ -620,8 +620,8 @@ static void coordinate(Coord *c, Slot *slots, int ns, const ssSweepComm *comm, c
     }
 }
 
-int ss_sweep_execute(const ssSweep *sw, const ssSweepComm *comm, const ssSweepExecOptions *o, ssSweepStats *stats,
-                     char *msg, size_t mn)
+static int execute(const ssSweep *sw, const ssSweepComm *comm, const ssSweepExecOptions *o, ssSweepStats *stats,
+                   char *msg, size_t mn)
 {
     double t_start = now_s();
     memset(stats, 0, sizeof *stats);
@@ -724,4 +724,14 @@ int ss_sweep_execute(const ssSweep *sw, const ssSweepComm *comm, const ssSweepEx
     stats->writer_s = c.writer_s;
     stats->wall_s = now_s() - t_start;
     return rc;
+}
+
+ssStatus ss_sweep_execute(const ssSweep *sw, const ssSweepComm *comm, const ssSweepExecOptions *o, ssSweepStats *stats,
+                          ssError *err)
+{
+    char msg[1200] = "";
+    const int rc = execute(sw, comm, o, stats, msg, sizeof msg);
+    if (rc == 0) return SS_OK;
+    const ssStatus st = rc == 2 ? SS_ERR_INVALID : rc == 130 ? SS_ERR_INTERRUPTED : SS_ERR_IO;
+    return ss_error_set(err, st, "sweep", "%s", msg);
 }

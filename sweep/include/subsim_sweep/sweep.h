@@ -143,11 +143,12 @@ typedef struct ssSweepStats {
     double writer_s;            /**< rank 0's time receiving and recording results + final files */
 } ssSweepStats;
 
-/** Executes the plan (on every rank; rank 0 coordinates and writes the sweep's files). Returns
- *  the exit code: 0 every run recorded (failed runs are rows), 1 I/O failure, 2 bad usage,
- *  130 interrupted (DIR.partial stays for --resume). Messages in msg. */
-int ss_sweep_execute(const ssSweep *sw, const ssSweepComm *comm, const ssSweepExecOptions *opt,
-                     ssSweepStats *stats, char *msg, size_t msg_size);
+/** Executes the plan (on every rank; rank 0 coordinates and writes the sweep's files). SS_OK:
+ *  every run recorded (failed runs are rows); SS_ERR_IO: an I/O failure; SS_ERR_INVALID: bad
+ *  usage; SS_ERR_INTERRUPTED: stopped by opt->stop (DIR.partial stays for --resume). err->field
+ *  "sweep" and a message (err may be NULL); ss_run_exit_code() gives the CLI's exit code. */
+ssStatus ss_sweep_execute(const ssSweep *sw, const ssSweepComm *comm, const ssSweepExecOptions *opt,
+                          ssSweepStats *stats, ssError *err);
 
 #ifdef __cplusplus
 }
