@@ -1,5 +1,5 @@
 # subsim_io: file formats, beside the CLI (never in common/). Scenario files through libyaml;
-# results.c: the atomic results directory and the CSV tables; src/plots.c, src/gnuplot.c: the
+# src/results_dir.c: the atomic results directory; src/csv.c: the CSV tables; src/plots.c, src/gnuplot.c: the
 # plots (gnuplot started without a shell, every string quoted);
 # the key table in src/scenario_keys.c also generates docs/scenario-format.md.
 pkg_check_modules(YAML REQUIRED IMPORTED_TARGET yaml-0.1)
@@ -11,7 +11,8 @@ add_library(subsim_io
   src/scenario_find.c
   src/gnuplot.c
   src/plots.c
-  results.c
+  src/results_dir.c
+  src/csv.c
 )
 add_library(subsim::io ALIAS subsim_io)
 target_include_directories(subsim_io
