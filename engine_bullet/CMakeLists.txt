@@ -35,7 +35,7 @@ if(SUBSIM_BUILD_TESTS)
   add_executable(test_bullet_scene tests/test_bullet_scene.c ${PROJECT_SOURCE_DIR}/tests/engine_motion.c)
   target_include_directories(test_bullet_scene PRIVATE ${PROJECT_SOURCE_DIR}/tests)
   target_link_libraries(test_bullet_scene PRIVATE subsim::bullet)
-  add_test(NAME bullet_scene COMMAND test_bullet_scene)   # two subs in one world; joints on the hull
+  add_test(NAME bullet_scene COMMAND test_bullet_scene)   # joints on the hull
   set_tests_properties(bullet_scene PROPERTIES LABELS "bullet;scene" TIMEOUT 600)
   # the public headers compile as C (no C++ type leaks out)
   file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/bullet_headers_c.c.in

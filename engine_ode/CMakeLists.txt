@@ -29,7 +29,7 @@ if(SUBSIM_BUILD_TESTS)
   add_executable(test_ode_scene tests/test_ode_scene.c ${PROJECT_SOURCE_DIR}/tests/engine_motion.c)
   target_include_directories(test_ode_scene PRIVATE ${PROJECT_SOURCE_DIR}/tests)
   target_link_libraries(test_ode_scene PRIVATE subsim::ode)
-  add_test(NAME ode_scene COMMAND test_ode_scene)   # two subs in one world; joints on the hull
+  add_test(NAME ode_scene COMMAND test_ode_scene)   # joints on the hull
   set_tests_properties(ode_scene PROPERTIES LABELS "ode;scene" TIMEOUT 600)
   # the adapter's public headers compile as C++ too
   file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/ode_headers_cxx.cpp.in

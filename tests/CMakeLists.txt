@@ -136,7 +136,8 @@ if(SUBSIM_FUZZ)
   endif()
 endif()
 
-# The runner layer's API: ss_runner_run with an observer, counts, stop, bad input, bodies' poses
+# The runner layer's API: ss_runner_run with an observer, counts, stop, bad input, bodies' poses,
+# copies (two boats 1 km apart in one world as each alone, bit for bit; ode and bullet)
 subsim_test(runner SOURCES test_runner.c LIBS subsim::runner subsim::io LABELS runner ARGS ${PROJECT_SOURCE_DIR})
 
 # Through the runner layer, on every contact backend built in: scene scenarios (ice_floes,

@@ -478,23 +478,3 @@ void motion_test_long(const MotionEngine *e)
     e->destroy(s);
     ss_model_destroy(m);
 }
-
-void motion_test_two_subs(const char *name, const ssModel *m, MotionWorldRun run)
-{
-    enum { N = MOTION_SCENE_STEPS };
-    static double alone_a[1][N][13], alone_b[1][N][13], both[2][N][13];
-    const double na[1] = {0.0}, nb[1] = {1000.0}, nab[2] = {0.0, 1000.0};
-    run(m, 1, na, alone_a);
-    run(m, 1, nb, alone_b);
-    run(m, 2, nab, both);
-    double da = 0.0, db = 0.0;
-    for (int i = 0; i < N; i++)
-        for (int j = 0; j < 13; j++) {
-            da = fmax(da, fabs(both[0][i][j] - alone_a[0][i][j]));
-            db = fmax(db, fabs(both[1][i][j] - alone_b[0][i][j]));
-        }
-    printf("%s two subs 1 km apart, %d steps: max |state - alone| sub A %.3g, sub B %.3g; final depth %.6f m\n", name, N,
-           da, db, both[0][N - 1][2]);
-    SS_CHECK_NEAR("sub A as alone (<= 1e-12)", 0.0, da, 1e-12);
-    SS_CHECK_NEAR("sub B as alone (<= 1e-12)", 0.0, db, 1e-12);
-}

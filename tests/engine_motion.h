@@ -81,12 +81,4 @@ void motion_test_tumbling(const MotionEngine *e);
 void motion_test_added_mass(const MotionEngine *e, void (*extra)(const ssModel *m, double ratio));
 void motion_test_long(const MotionEngine *e);
 
-/* The two-subs scene test, the same for every engine: run(m, n, north, traj) runs n subs
- * (offsets north in m) in ONE world for MOTION_SCENE_STEPS steps of 1 ms into traj[s][i][0..12];
- * two subs 1 km apart must move exactly as each alone (1e-12). */
-#define MOTION_SCENE_STEPS 3000
-typedef void (*MotionWorldRun)(const ssModel *m, int n_subs, const double *north,
-                               double (*traj)[MOTION_SCENE_STEPS][13]);
-void motion_test_two_subs(const char *name, const ssModel *m, MotionWorldRun run);
-
 #endif

@@ -1,6 +1,7 @@
 /* The runner layer's API (subsim/runner.h, label "runner"): ss_runner_run in-process with an
- * observer, the loop's callbacks and counts, the stop flag, bad input, and the bodies' poses a
- * viewer reads every frame. */
+ * observer, the loop's callbacks and counts, the stop flag, bad input, the bodies' poses a
+ * viewer reads every frame, and copies of a scenario in one world (ssRunEngineOptions.copies) on
+ * every backend of the table that has them, with their bad values. */
 #include <math.h>
 #include <signal.h>
 #include <stdio.h>
@@ -127,11 +128,106 @@ static void test_bodies(const char *engine)
     SS_CHECK("scene statistics in the summary", sum.has_scene && sum.scene.n_floes == sc.scene.floes.count);
 }
 
+/* copies (ssRunEngineOptions.copies): two boats 1 km apart in ONE world move exactly as each
+ * alone (the second alone: the scenario started 1 km east), bit for bit, over the same steps;
+ * the boats never meet. Quick scale: 500 steps instead of 3000. */
+#define COPY_STEPS 3000
+static double g_copy_traj[2][COPY_STEPS][13]; /* alone at 0, alone 1 km east */
+static double g_copy_both[2][COPY_STEPS][13]; /* copy 0, copy 1 */
+
+/* n steps of 1 ms of sc on engine b with o; the first `copies` copies' states into traj */
+static int run_copies(const ssRunBackend *b, const ssScenario *sc, const ssRunEngineOptions *o, long n,
+                      double (*traj)[COPY_STEPS][13])
+{
+    ssError err = {0};
+    ssModel *m = ss_model_create(sc, &err);
+    ssRunEngine *e = m ? ss_run_engine_create(b, m, o, &err) : NULL;
+    int rc = e ? 0 : 1;
+    for (long i = 0; i < n && !rc; i++) {
+        rc = ss_run_engine_step(e, 1e-3, &err) != SS_OK;
+        for (int k = 0; k < o->copies && !rc; k++) memcpy(traj[k][i], ss_run_engine_copy_state(e, k), sizeof traj[k][i]);
+    }
+    if (rc) fprintf(stderr, "copies %s: %s\n", ss_run_backend_name(b), err.message);
+    ss_run_engine_destroy(e);
+    ss_model_destroy(m);
+    return rc;
+}
+
+static void test_copies(const char *engine)
+{
+    const ssRunBackend *b = ss_run_backend(engine);
+    if (!b) return;
+    const long n = ss_test_quick() ? 500 : COPY_STEPS;
+    ssScenario sc = ss_default_scenario();
+    ssRunEngineOptions one = ss_default_run_engine_options(), two = one;
+    two.copies = 2;
+    two.copy_spacing[1] = 1000.0; /* one row: copy 1 1 km east */
+    int rc = run_copies(b, &sc, &one, n, &g_copy_traj[0]);
+    sc.init.position[1] += 1000.0;
+    rc |= run_copies(b, &sc, &one, n, &g_copy_traj[1]);
+    sc.init.position[1] -= 1000.0;
+    rc |= run_copies(b, &sc, &two, n, g_copy_both);
+    SS_CHECK("copies runs", rc == 0);
+    long diff[2] = {0, 0};
+    for (int k = 0; k < 2; k++)
+        for (long i = 0; i < n; i++)
+            for (int j = 0; j < 13; j++) diff[k] += memcmp(&g_copy_both[k][i][j], &g_copy_traj[k][i][j], sizeof(double)) != 0;
+    printf("%s two copies 1 km apart, %ld steps: state entries differing from alone: copy 0 %ld, copy 1 %ld; final "
+           "depth %.6f m\n", engine, n, diff[0], diff[1], g_copy_both[0][n - 1][2]);
+    SS_CHECK_EQ_INT("copy 0 as alone, bit for bit", 0, (int)diff[0]);
+    SS_CHECK_EQ_INT("copy 1 as alone 1 km east, bit for bit", 0, (int)diff[1]);
+}
+
+/* the copies' options: out of range, or more than one on an engine without copies */
+static void test_copies_invalid(void)
+{
+    ssScenario sc = ss_default_scenario();
+    ssError err = {0};
+    ssModel *const m = ss_model_create(&sc, &err);
+    if (!m) {
+        SS_CHECK("default model", 0);
+        return;
+    }
+    static const struct {
+        const char *engine, *field;
+        int copies, per_row;
+        double spacing;
+    } ROWS[] = {{"ode", "copies", 0, 0, 25.0},           {"bullet", "copies", 65, 0, 25.0},
+                {"ref", "copies", 2, 0, 25.0},           {"ode", "copies_per_row", 2, -1, 25.0},
+                {"bullet", "copy_spacing", 2, 0, NAN}};
+    for (size_t i = 0; i < sizeof ROWS / sizeof ROWS[0]; i++) {
+        const ssRunBackend *b = ss_run_backend(ROWS[i].engine);
+        if (!b) continue;
+        ssRunEngineOptions o = ss_default_run_engine_options();
+        o.copies = ROWS[i].copies;
+        o.copies_per_row = ROWS[i].per_row;
+        o.copy_spacing[0] = ROWS[i].spacing;
+        memset(&err, 0, sizeof err);
+        ssRunEngine *e = ss_run_engine_create(b, m, &o, &err);
+        printf("copies %d, per row %d, spacing %g on %s: %s\n", o.copies, o.copies_per_row, o.copy_spacing[0],
+               ROWS[i].engine, e ? "accepted" : err.message);
+        SS_CHECK("bad copies refused", e == NULL && err.status == SS_ERR_INVALID);
+        SS_CHECK("the error names the field", !strcmp(err.field, ROWS[i].field));
+        ss_run_engine_destroy(e);
+    }
+    ssRunEngine *e = ss_run_engine_create(ss_run_backend("ref"), m, NULL, &err);
+    SS_CHECK_EQ_INT("one copy by default", 1, ss_run_engine_copies(e));
+    SS_CHECK("copy 1 of one: NULL", e && ss_run_engine_copy_state(e, 1) == NULL && ss_run_engine_copy_state(e, -1) == NULL);
+    SS_CHECK("copy 0 is the state", e && ss_run_engine_copy_state(e, 0) == ss_run_engine_state(e));
+    ssRunPhaseTimes ph;
+    SS_CHECK_EQ_INT("phases not timed by default", -1, ss_run_engine_phase_times(e, &ph));
+    ss_run_engine_destroy(e);
+    ss_model_destroy(m);
+}
+
 int main(int argc, char **argv)
 {
     if (argc > 1) g_src = argv[1];
     test_ref();
     test_bodies("ode");
     test_bodies("bullet");
+    test_copies("ode");
+    test_copies("bullet");
+    test_copies_invalid();
     return ss_test_finish("runner");
 }

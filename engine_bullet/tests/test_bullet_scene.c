@@ -1,6 +1,6 @@
-/* Wider Bullet scenes: two submarines 1 km apart in one world (one shared pre-tick dispatcher)
- * follow the same trajectories as alone; a ball joint (btPoint2PointConstraint) on the hull keeps
- * its hull point across COM moves (re-pivoted) and the joint error stays bounded through a blow. */
+/* Wider Bullet scenes: a ball joint (btPoint2PointConstraint) on the hull keeps its hull point
+ * across COM moves (re-pivoted) and the joint error stays bounded through a blow. (Two boats in
+ * one world, one shared pre-tick dispatcher: the runner's copies, tests/test_runner.c.) */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -10,44 +10,9 @@
 #include "ss_test.h"
 #include "subsim/bullet.h"
 
-#define NSTEP MOTION_SCENE_STEPS
 #define DT 1e-3
 
 #define model_or_die motion_model_or_die
-
-static void run_world(const ssModel *m, int n_subs, const double *north, double (*traj)[NSTEP][13])
-{
-    const double g[3] = {0, 0, -9.81};
-    ssError e;
-    ssBulletWorld *w = ss_bullet_world_create(g, &e);
-    ssBulletSub *sub[2];
-    for (int k = 0; k < n_subs; k++) {
-        sub[k] = ss_bullet_sub_create(ss_bullet_world_handle(w), m, NULL, &e);
-        if (!sub[k]) { fprintf(stderr, "%s\n", e.message); exit(1); }
-        double x[SS_MAX_STATE];
-        ss_bullet_sub_state(sub[k], x, &e);
-        x[0] += north[k];
-        ss_bullet_sub_set_state(sub[k], x, &e);
-    }
-    for (int i = 0; i < NSTEP; i++) {
-        ss_bullet_world_step(w, DT, 1, DT, NULL, NULL);
-        for (int k = 0; k < n_subs; k++) {
-            double x[SS_MAX_STATE];
-            ss_bullet_sub_state(sub[k], x, &e);
-            memcpy(traj[k][i], x, sizeof traj[k][i]);
-        }
-    }
-    for (int k = 0; k < n_subs; k++) ss_bullet_sub_destroy(sub[k]);
-    ss_bullet_world_destroy(w);
-}
-
-static void test_two_subs(void)
-{
-    ssScenario sc = ss_default_scenario();
-    ssModel *m = model_or_die(&sc);
-    motion_test_two_subs("bullet", m, run_world);
-    ss_model_destroy(m);
-}
 
 static double dist3(const double *a, const double *b)
 {
@@ -132,7 +97,6 @@ static void test_joint(void)
 
 int main(void)
 {
-    test_two_subs();
     test_joint();
     return ss_test_finish("bullet_scene");
 }

@@ -1,6 +1,6 @@
-/* Wider ODE scenes: two submarines 1 km apart in one world follow the same trajectories as alone;
- * a ball joint on the hull keeps its hull point across COM moves (re-anchored) and the joint error
- * stays bounded through a blow. */
+/* Wider ODE scenes: a ball joint on the hull keeps its hull point across COM moves (re-anchored)
+ * and the joint error stays bounded through a blow. (Two boats in one world: the runner's copies,
+ * tests/test_runner.c.) */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -10,46 +10,9 @@
 #include "ss_test.h"
 #include "subsim/ode.h"
 
-#define NSTEP MOTION_SCENE_STEPS
 #define DT 1e-3
 
 #define model_or_die motion_model_or_die
-
-/* Runs n_subs subs (offsets north in m) in ONE world for NSTEP steps; traj[s][i][0..12]. */
-static void run_world(const ssModel *m, int n_subs, const double *north, double (*traj)[NSTEP][13])
-{
-    dWorldID w = dWorldCreate();
-    dWorldSetGravity(w, 0, 0, -9.81);
-    ssOdeSub *sub[2];
-    ssError e;
-    for (int k = 0; k < n_subs; k++) {
-        sub[k] = ss_ode_sub_create(w, 0, m, NULL, &e);
-        if (!sub[k]) { fprintf(stderr, "%s\n", e.message); exit(1); }
-        double x[SS_MAX_STATE];
-        ss_ode_sub_state(sub[k], x, &e);
-        x[0] += north[k];
-        ss_ode_sub_set_state(sub[k], x, &e);
-    }
-    for (int i = 0; i < NSTEP; i++) {
-        for (int k = 0; k < n_subs; k++) ss_ode_sub_prestep(sub[k], DT, &e);
-        dWorldStep(w, DT);
-        for (int k = 0; k < n_subs; k++) {
-            double x[SS_MAX_STATE];
-            ss_ode_sub_state(sub[k], x, &e);
-            memcpy(traj[k][i], x, sizeof traj[k][i]);
-        }
-    }
-    for (int k = 0; k < n_subs; k++) ss_ode_sub_destroy(sub[k]);
-    dWorldDestroy(w);
-}
-
-static void test_two_subs(void)
-{
-    ssScenario sc = ss_default_scenario();
-    ssModel *m = model_or_die(&sc);
-    motion_test_two_subs("ode", m, run_world);
-    ss_model_destroy(m);
-}
 
 static double dist3(const double *a, const double *b)
 {
@@ -147,7 +110,6 @@ static void test_joint(void)
 int main(void)
 {
     dInitODE2(0);
-    test_two_subs();
     test_joint();
     dCloseODE();
     return ss_test_finish("ode_scene");

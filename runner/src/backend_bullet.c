@@ -1,7 +1,9 @@
 /* The Bullet backend of the runner layer (backend.h): a world made by ss_bullet_world_create
- * (gravity 0, z up, sea at z = 0), one sub (subsim/bullet.h) at the model's initial state, the
- * scenario's obstacles (the ice a static btBoxShape, the seabed a static btStaticPlaneShape)
- * and scene bodies (scene_bullet.c).
+ * (gravity 0, z up, sea at z = 0), one sub (subsim/bullet.h) per copy at the model's initial
+ * state (offset by the copy's place), the scenario's obstacles (the ice a static btBoxShape, the
+ * seabed a static btStaticPlaneShape; shared by the copies) and every copy's scene bodies
+ * (scene_bullet.c). Bullet collides every body with every other, so two copies' hulls that meet
+ * collide with Bullet's defaults (friction 0.5, restitution 0); the contact measures are copy 0's.
  *
  * step(dt) = N calls stepSimulation(dt/N, 1, dt/N), N = the integrator's substeps (default 1):
  * exactly N internal substeps of dt/N, in each of which the adapter's pre-tick dispatcher applies
@@ -21,19 +23,23 @@
 #include "obstacles.h"
 #include "scene_bullet.h"
 #include "subsim/bullet.h"
+#include "subsim/profile.h"
 
 #define RUN_BULLET_MAX_SUBSTEPS 100
 
 typedef struct BulletBackend {
     ssBulletWorld *world;
-    ssBulletSub *sub;
+    ssBulletSub *sub[SS_RUN_MAX_COPIES];   /* copy k's sub; the queries read copy 0's */
     const ssModel *model;
     int substeps;
-    double x[SS_MAX_STATE];
+    int n_copies;                          /* ssRunEngineOptions.copies */
+    int time_phases;                       /* ssRunEngineOptions.time_phases */
+    double world_step_s;                   /* wall time in stepSimulation (time_phases) */
+    double x[SS_RUN_MAX_COPIES][SS_MAX_STATE];
     RunObstacles ob;
     ssContactNow now;
     ssContactStats stats;
-    BulletScene *scene;       /* bodies.floes / bodies.buoy (scene_bullet.c); NULL if none */
+    BulletScene *scene[SS_RUN_MAX_COPIES]; /* copy k's bodies.floes / bodies.buoy (scene_bullet.c); NULL if none */
     ssFrameMap map;           /* the sub's world frame (contact points in NED) */
 } BulletBackend;
 
@@ -66,13 +72,13 @@ static ssStatus setup_obstacles(BulletBackend *r, const ssBulletDef *def, ssErro
 static void contact_measure(BulletBackend *r, double h)
 {
     ssBulletContacts bc;
-    ss_bullet_sub_contacts(r->sub, &bc);
+    ss_bullet_sub_contacts(r->sub[0], &bc);
     const double *up = r->ob.up;
     r->now.force = fabs(bc.force_w[0] * up[0] + bc.force_w[1] * up[1] + bc.force_w[2] * up[2]);
     r->now.points = bc.points;
     r->now.ice_force = r->ob.has[RUN_OBST_ICE] ? r->now.force : 0.0;
     r->now.seabed_force = r->ob.has[RUN_OBST_ICE] ? 0.0 : r->now.force;
-    run_obstacles_measure(&r->ob, ss_bullet_sub_shape_points(r->sub, r->ob.pts, RUN_MAX_POINTS), h, &r->now);
+    run_obstacles_measure(&r->ob, ss_bullet_sub_shape_points(r->sub[0], r->ob.pts, RUN_MAX_POINTS), h, &r->now);
     run_contact_stats_add(&r->stats, &r->now);
 }
 
@@ -80,8 +86,8 @@ static void destroy(void *self)
 {
     BulletBackend *r = self;
     if (!r) return;
-    bullet_scene_destroy(r->scene);
-    ss_bullet_sub_destroy(r->sub);
+    for (int k = 0; k < r->n_copies; k++) bullet_scene_destroy(r->scene[k]);
+    for (int k = 0; k < r->n_copies; k++) ss_bullet_sub_destroy(r->sub[k]);
     ss_bullet_world_destroy(r->world);
     run_obstacles_free(&r->ob);
     free(r);
@@ -100,6 +106,8 @@ static void *create(const ssModel *model, const ssRunEngineOptions *o, ssError *
         return NULL;
     }
     r->model = model;
+    r->n_copies = o->copies;
+    r->time_phases = o->time_phases;
     r->substeps = ss_run_bullet_substeps(o->integrator ? o->integrator : "stepsimulation");
     ssBulletDef def = ss_default_bullet_def();
     def.frame = o->frame;
@@ -107,9 +115,20 @@ static void *create(const ssModel *model, const ssRunEngineOptions *o, ssError *
         destroy(r);
         return NULL;
     }
-    r->sub = ss_bullet_sub_create(ss_bullet_world_handle(r->world), model, &def, err);
-    if (!r->sub || ss_bullet_sub_state(r->sub, r->x, err) != SS_OK || setup_obstacles(r, &def, err) != SS_OK ||
-        bullet_scene_create(r->world, r->sub, ss_model_scenario(model), &def.frame, &r->scene, err) != SS_OK) {
+    ssStatus st = SS_OK;
+    for (int k = 0; k < r->n_copies && st == SS_OK; k++) {
+        r->sub[k] = ss_bullet_sub_create(ss_bullet_world_handle(r->world), model, &def, err);
+        st = r->sub[k] ? ss_bullet_sub_state(r->sub[k], r->x[k], err) : SS_ERR_INVALID;
+        if (st == SS_OK && ss_run_copy_place(o, k, r->x[k])) st = ss_bullet_sub_set_state(r->sub[k], r->x[k], err);
+    }
+    if (st == SS_OK) st = setup_obstacles(r, &def, err);
+    for (int k = 0; k < r->n_copies && st == SS_OK; k++) {
+        double off[3];
+        ss_run_copy_offset(o, k, off);
+        st = bullet_scene_create(r->world, r->sub[k], ss_model_scenario(model), &def.frame, k > 0 ? off : NULL,
+                                 &r->scene[k], err);
+    }
+    if (st != SS_OK) {
         destroy(r);
         return NULL;
     }
@@ -126,9 +145,11 @@ static ssStatus step(void *self, double dt, ssError *err)
     double fsum = 0.0;
     for (int k = 0; k < r->substeps; k++) {
         int n = 0;
+        const double t0 = r->time_phases ? ss_profile_now() : 0.0;
         ssStatus st = ss_bullet_world_step(r->world, h, 1, h, &n, err);
+        if (r->time_phases) r->world_step_s += ss_profile_now() - t0;
         if (st != SS_OK) return st;
-        st = ss_bullet_sub_error(r->sub, err);
+        for (int c = 0; c < r->n_copies && st == SS_OK; c++) st = ss_bullet_sub_error(r->sub[c], err);
         if (st != SS_OK) return st;
         if (n != 1)
             return ss_error_set(err, SS_ERR_NUMERIC, "engine", "stepSimulation(%g, 1, %g) took %d substeps, expected 1", h, h, n);
@@ -141,36 +162,56 @@ static ssStatus step(void *self, double dt, ssError *err)
         r->now.force = fsum / r->substeps;
         r->stats.final_contact_force = r->now.force;
     }
-    if (r->scene) {
-        ssStatus st = bullet_scene_after_step(r->scene, dt, err);
-        if (st != SS_OK) return st;
-    }
-    return ss_bullet_sub_state(r->sub, r->x, err);
+    ssStatus st = SS_OK;
+    for (int k = 0; k < r->n_copies && st == SS_OK; k++)
+        if (r->scene[k]) st = bullet_scene_after_step(r->scene[k], dt, err);
+    for (int k = 0; k < r->n_copies && st == SS_OK; k++) st = ss_bullet_sub_state(r->sub[k], r->x[k], err);
+    return st;
 }
 
 static const ssContactStats *contacts(const void *self) { return &((const BulletBackend *)self)->stats; }
 
 static void contact_now(const void *self, ssContactNow *out) { *out = ((const BulletBackend *)self)->now; }
 
-static void adapter_stats(const void *self, ssAdapterStats *out) { ss_bullet_sub_stats(((const BulletBackend *)self)->sub, out); }
-
-static double time_of(const void *self) { return ss_bullet_sub_time(((const BulletBackend *)self)->sub); }
-static const double *state_of(const void *self) { return ((const BulletBackend *)self)->x; }
-static ssStatus loads(void *self, ssLoads *out, ssError *err)
+static void adapter_stats(const void *self, int copy, ssAdapterStats *out)
 {
-    return ss_bullet_sub_loads(((BulletBackend *)self)->sub, out, err);
+    ss_bullet_sub_stats(((const BulletBackend *)self)->sub[copy], out);
 }
 
-static int scene(const void *self, ssSceneStats *out)
+static double time_of(const void *self) { return ss_bullet_sub_time(((const BulletBackend *)self)->sub[0]); }
+static const double *state_of(const void *self) { return ((const BulletBackend *)self)->x[0]; }
+static const double *copy_state(const void *self, int k) { return ((const BulletBackend *)self)->x[k]; }
+static ssStatus loads(void *self, ssLoads *out, ssError *err)
+{
+    return ss_bullet_sub_loads(((BulletBackend *)self)->sub[0], out, err);
+}
+
+/* inside stepSimulation: the floaters (their own clock) and the subs (the adapter's); the rest
+ * is Bullet's collision and solver, which cannot be told apart from outside */
+static void phase_times(const void *self, ssRunPhaseTimes *out)
 {
     const BulletBackend *r = self;
-    bullet_scene_stats(r->scene, out);
-    return r->scene ? 1 : 0;
+    memset(out, 0, sizeof *out);
+    for (int k = 0; k < r->n_copies; k++) {
+        ssAdapterStats st;
+        ss_bullet_sub_stats(r->sub[k], &st);
+        out->subs_s += st.adapter_time;
+        out->floaters_s += bullet_scene_floater_time(r->scene[k]);
+    }
+    out->collide_s = NAN;
+    out->solver_s = r->world_step_s - out->subs_s - out->floaters_s;
+}
+
+static int scene(const void *self, int copy, ssSceneStats *out)
+{
+    const BulletBackend *r = self;
+    bullet_scene_stats(r->scene[copy], out);
+    return r->scene[copy] ? 1 : 0;
 }
 
 static int scene_bodies(const void *self, ssBodyPose *out, int max)
 {
-    return bullet_scene_bodies(((const BulletBackend *)self)->scene, out, max);
+    return bullet_scene_bodies(((const BulletBackend *)self)->scene[0], out, max);
 }
 
 /* every manifold point on the hull (obstacles and floes alike: the obstacles' alone without
@@ -178,7 +219,7 @@ static int scene_bodies(const void *self, ssBodyPose *out, int max)
 static int contact_points(const void *self, double (*pf)[6], int max, int *n_obstacle)
 {
     const BulletBackend *r = self;
-    const int n = ss_bullet_sub_contact_points(r->sub, pf, max);
+    const int n = ss_bullet_sub_contact_points(r->sub[0], pf, max);
     for (int i = 0; i < n; i++) {
         double p[3], f[3];
         ss_frame_pos_to_ned(&r->map, pf[i], p);
@@ -188,10 +229,10 @@ static int contact_points(const void *self, double (*pf)[6], int max, int *n_obs
             pf[i][3 + k] = f[k];
         }
     }
-    *n_obstacle = r->scene ? 0 : n;
+    *n_obstacle = r->scene[0] ? 0 : n;
     return n;
 }
 
 const ssRunBackend ss_run_backend_bullet = {"bullet", 1, create, destroy, step, time_of, state_of, loads,
                                             contact_now, contacts, scene, adapter_stats, scene_bodies, NULL,
-                                            contact_points};
+                                            contact_points, copy_state, phase_times};

@@ -1,13 +1,17 @@
 /* The ODE backend of the runner layer (backend.h): its own world and space (world gravity off:
- * the hull's weight is applied by subsim), one sub (subsim/ode.h) at the model's initial state,
- * the scenario's obstacles as static geoms (the ice a box, the seabed a plane), the scene bodies
- * (scene_ode.c). ODE is initialised per instance (dInitODE2 in create, dCloseODE in destroy;
- * ODE counts the calls, so instances may coexist).
+ * the hull's weight is applied by subsim), one sub (subsim/ode.h) per copy at the model's
+ * initial state (offset by the copy's place), the scenario's obstacles as static geoms (the ice
+ * a box, the seabed a plane; shared by the copies), the scene bodies of every copy
+ * (scene_ode.c). One copy: a simple space (as ever); more: a sweep-and-prune space (ODE's hash
+ * space allocates its cell lists in every dSpaceCollide). ODE is initialised per instance
+ * (dInitODE2 in create, dCloseODE in destroy; ODE counts the calls, so instances may coexist).
  *
- * step(dt) = ss_ode_sub_prestep + dSpaceCollide + dWorldStep(dt) (or dWorldQuickStep) +
- * dJointGroupEmpty. The collision callback joins the hull's geoms to the obstacles with contact
- * joints whose surface follows the obstacle's contact law (ss_ode_contact_surface_law); at most RUN_ODE_MAX_CONTACTS
- * points per geom pair. The contact force is the joints' feedback along the world up. */
+ * step(dt) = ss_ode_sub_prestep (every copy) + the scene bodies' prestep + dSpaceCollide +
+ * dWorldStep(dt) (or dWorldQuickStep) + dJointGroupEmpty. The collision callback joins any
+ * copy's hull geoms to the obstacles with contact joints whose surface follows the obstacle's
+ * contact law (ss_ode_contact_surface_law); at most RUN_ODE_MAX_CONTACTS points per geom pair.
+ * Two hulls (copies) never collide: they pass through each other. The contact force and the
+ * measures are copy 0's: the joints' feedback along the world up. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -17,6 +21,7 @@
 #include "obstacles.h"
 #include "scene_ode.h"
 #include "subsim/ode.h"
+#include "subsim/profile.h"
 
 /** Most contact points generated per geom pair in the collision callback. */
 #define RUN_ODE_MAX_CONTACTS 16
@@ -35,13 +40,16 @@ typedef struct OdeBackend {
     dWorldID world;
     dSpaceID space;
     int quick_iterations;          /* 0: dWorldStep; > 0: dWorldQuickStep with that many sweeps */
-    ssOdeSub *sub;
-    double x[SS_MAX_STATE];
+    int n_copies;                  /* ssRunEngineOptions.copies */
+    int time_phases;               /* ssRunEngineOptions.time_phases */
+    ssRunPhaseTimes phases;
+    ssOdeSub *sub[SS_RUN_MAX_COPIES];      /* copy k's sub; the queries read copy 0's */
+    double x[SS_RUN_MAX_COPIES][SS_MAX_STATE];
     RunObstacles ob;
     dGeomID obst[RUN_N_OBST];      /* 0 when absent */
     dJointGroupID contacts;
     dJointFeedback fb[MAX_JOINTS];
-    int fb_obst[MAX_JOINTS];
+    int fb_obst[MAX_JOINTS];       /* copy 0's obstacle contacts (the others have no feedback) */
     int fb_hull2[MAX_JOINTS];      /* 1: the hull is the joint's second body (force in f2) */
     double cpos[MAX_JOINTS][3];    /* contact point, engine world (ss_run_engine_contact_points) */
     int n_joints;
@@ -50,7 +58,7 @@ typedef struct OdeBackend {
     ssError cb_err;
     ssContactNow now;
     ssContactStats stats;
-    OdeScene *scene;               /* bodies.floes / bodies.buoy (scene_ode.c); NULL if none */
+    OdeScene *scene[SS_RUN_MAX_COPIES]; /* copy k's bodies.floes / bodies.buoy (scene_ode.c); NULL if none */
     ssFrameMap map;                /* the sub's world frame (contact points in NED) */
 } OdeBackend;
 
@@ -66,8 +74,8 @@ static void destroy(void *self)
 {
     OdeBackend *r = self;
     if (!r) return;
-    ode_scene_destroy(r->scene);
-    ss_ode_sub_destroy(r->sub);
+    for (int k = 0; k < r->n_copies; k++) ode_scene_destroy(r->scene[k]);
+    for (int k = 0; k < r->n_copies; k++) ss_ode_sub_destroy(r->sub[k]);
     for (int k = 0; k < RUN_N_OBST; k++)
         if (r->obst[k]) dGeomDestroy(r->obst[k]);
     if (r->contacts) dJointGroupDestroy(r->contacts);
@@ -95,11 +103,20 @@ static ssStatus setup_obstacles(OdeBackend *r, const ssScenario *sc, const ssOde
     return SS_OK;
 }
 
+/* the copy whose hull owns geom g, -1 if none */
+static int hull_copy(const OdeBackend *r, dGeomID g)
+{
+    for (int k = 0; k < r->n_copies; k++)
+        if (ss_ode_sub_owns_geom(r->sub[k], g)) return k;
+    return -1;
+}
+
 static void near_cb(void *data, dGeomID g1, dGeomID g2)
 {
     OdeBackend *r = data;
     if (r->cb_status != SS_OK) return;
-    if (r->scene && ode_scene_near(r->scene, g1, g2, r->contacts, r->dt)) return;
+    for (int k = 0; k < r->n_copies; k++)
+        if (r->scene[k] && ode_scene_near(r->scene[k], g1, g2, r->contacts, r->dt)) return;
     int k1 = -1, k2 = -1;
     for (int k = 0; k < RUN_N_OBST; k++) {
         if (r->obst[k] && g1 == r->obst[k]) k1 = k;
@@ -107,7 +124,9 @@ static void near_cb(void *data, dGeomID g1, dGeomID g2)
     }
     const int ob = k1 >= 0 ? k1 : k2;
     dGeomID hull = k1 >= 0 ? g2 : g1;
-    if ((k1 >= 0) == (k2 >= 0) || !ss_ode_sub_owns_geom(r->sub, hull)) return;
+    if ((k1 >= 0) == (k2 >= 0)) return;
+    const int copy = hull_copy(r, hull);
+    if (copy < 0) return;
     dContact c[RUN_ODE_MAX_CONTACTS];
     memset(c, 0, sizeof c);
     const int n = dCollide(g1, g2, RUN_ODE_MAX_CONTACTS, &c[0].geom, sizeof(dContact));
@@ -115,10 +134,11 @@ static void near_cb(void *data, dGeomID g1, dGeomID g2)
     dSurfaceParameters sp; /* the obstacle's contact law, the same as Bullet's */
     ss_ode_contact_surface_law(&r->ob.law[ob], r->dt, n, r->ob.law[ob].friction, &sp); /* the law's friction too */
     dBodyID b1 = dGeomGetBody(g1), b2 = dGeomGetBody(g2);
-    for (int i = 0; i < n && r->n_joints < MAX_JOINTS; i++) {
+    for (int i = 0; i < n && (copy > 0 || r->n_joints < MAX_JOINTS); i++) {
         c[i].surface = sp;
         dJointID j = dJointCreateContact(r->world, r->contacts, &c[i]);
         dJointAttach(j, b1, b2);
+        if (copy > 0) continue; /* the forces and measures are copy 0's */
         dJointSetFeedback(j, &r->fb[r->n_joints]);
         r->fb_obst[r->n_joints] = ob;
         for (int k = 0; k < 3; k++) r->cpos[r->n_joints][k] = c[i].geom.pos[k];
@@ -143,7 +163,7 @@ static void contact_measure(OdeBackend *r)
     r->now.ice_force = fn[RUN_OBST_ICE];
     r->now.seabed_force = fn[RUN_OBST_SEABED];
     r->now.points = r->n_joints;
-    run_obstacles_measure(&r->ob, ss_ode_sub_shape_points(r->sub, r->ob.pts, RUN_MAX_POINTS), r->dt, &r->now);
+    run_obstacles_measure(&r->ob, ss_ode_sub_shape_points(r->sub[0], r->ob.pts, RUN_MAX_POINTS), r->dt, &r->now);
     run_contact_stats_add(&r->stats, &r->now);
 }
 
@@ -155,9 +175,11 @@ static void *create(const ssModel *model, const ssRunEngineOptions *o, ssError *
         return NULL;
     }
     r->quick_iterations = ss_run_ode_quickstep_iterations(o->integrator ? o->integrator : "dworldstep");
+    r->n_copies = o->copies;
+    r->time_phases = o->time_phases;
     dInitODE2(0); /* matched by dCloseODE in destroy */
     r->world = dWorldCreate();
-    r->space = dSimpleSpaceCreate(0);
+    r->space = r->n_copies > 1 ? dSweepAndPruneSpaceCreate(0, dSAP_AXES_XYZ) : dSimpleSpaceCreate(0);
     dWorldSetGravity(r->world, 0, 0, 0);
     if (r->quick_iterations > 0) dWorldSetQuickStepNumIterations(r->world, r->quick_iterations);
     ssOdeDef def = ss_default_ode_def();
@@ -167,24 +189,53 @@ static void *create(const ssModel *model, const ssRunEngineOptions *o, ssError *
         destroy(r);
         return NULL;
     }
-    r->sub = ss_ode_sub_create(r->world, r->space, model, &def, err);
-    if (!r->sub || ss_ode_sub_state(r->sub, r->x, err) != SS_OK || setup_obstacles(r, sc, &def, err) != SS_OK ||
-        ode_scene_create(r->world, r->space, r->sub, sc, &def.frame, &r->scene, err) != SS_OK) {
+    ssStatus st = SS_OK;
+    for (int k = 0; k < r->n_copies && st == SS_OK; k++) {
+        r->sub[k] = ss_ode_sub_create(r->world, r->space, model, &def, err);
+        st = r->sub[k] ? ss_ode_sub_state(r->sub[k], r->x[k], err) : SS_ERR_INVALID;
+        if (st == SS_OK && ss_run_copy_place(o, k, r->x[k])) st = ss_ode_sub_set_state(r->sub[k], r->x[k], err);
+    }
+    if (st == SS_OK) st = setup_obstacles(r, sc, &def, err);
+    for (int k = 0; k < r->n_copies && st == SS_OK; k++) {
+        double off[3];
+        ss_run_copy_offset(o, k, off);
+        const OdeSceneCopy cp = {r->sub, r->n_copies, k, k > 0 ? off : NULL};
+        st = ode_scene_create(r->world, r->space, &cp, sc, &def.frame, &r->scene[k], err);
+    }
+    if (st != SS_OK) {
         destroy(r);
         return NULL;
     }
     return r;
 }
 
+/* the phase clock: adds the time since *t0 to *acc and restarts it (only with time_phases) */
+static void phase_lap(const OdeBackend *r, double *t0, double *acc)
+{
+    if (!r->time_phases) return;
+    const double t = ss_profile_now();
+    *acc += t - *t0;
+    *t0 = t;
+}
+
 static ssStatus step(void *self, double dt, ssError *err)
 {
     OdeBackend *r = self;
-    ssStatus st = ss_ode_sub_prestep(r->sub, dt, err);
+    double t0 = r->time_phases ? ss_profile_now() : 0.0;
+    ssStatus st = SS_OK;
+    for (int k = 0; k < r->n_copies && st == SS_OK; k++) st = ss_ode_sub_prestep(r->sub[k], dt, err);
     if (st != SS_OK) return st;
+    phase_lap(r, &t0, &r->phases.subs_s);
     r->n_joints = 0;
     r->dt = dt;
-    if (r->scene && (st = ode_scene_prestep(r->scene, dt, err)) != SS_OK) return st;
-    if (r->contacts || r->scene) {
+    int any_scene = 0;
+    for (int k = 0; k < r->n_copies; k++) {
+        if (!r->scene[k]) continue;
+        any_scene = 1;
+        if ((st = ode_scene_prestep(r->scene[k], dt, err)) != SS_OK) return st;
+    }
+    phase_lap(r, &t0, &r->phases.floaters_s);
+    if (r->contacts || any_scene) {
         r->cb_status = SS_OK;
         dSpaceCollide(r->space, r, near_cb);
         if (r->cb_status != SS_OK) {
@@ -193,6 +244,7 @@ static ssStatus step(void *self, double dt, ssError *err)
             return r->cb_status;
         }
     }
+    phase_lap(r, &t0, &r->phases.collide_s);
     const int quick = r->quick_iterations > 0;
     if (!(quick ? dWorldQuickStep(r->world, dt) : dWorldStep(r->world, dt)))
         return ss_error_set(err, SS_ERR_NOMEM, "engine", "%s failed (out of memory for its work area)",
@@ -201,31 +253,39 @@ static ssStatus step(void *self, double dt, ssError *err)
         contact_measure(r);
         dJointGroupEmpty(r->contacts);
     }
-    if (r->scene) ode_scene_after_step(r->scene, dt);
-    return ss_ode_sub_state(r->sub, r->x, err);
+    for (int k = 0; k < r->n_copies; k++)
+        if (r->scene[k]) ode_scene_after_step(r->scene[k], dt);
+    phase_lap(r, &t0, &r->phases.solver_s);
+    for (int k = 0; k < r->n_copies && st == SS_OK; k++) st = ss_ode_sub_state(r->sub[k], r->x[k], err);
+    return st;
 }
 
 static const ssContactStats *contacts(const void *self) { return &((const OdeBackend *)self)->stats; }
 
 static void contact_now(const void *self, ssContactNow *out) { *out = ((const OdeBackend *)self)->now; }
 
-static void adapter_stats(const void *self, ssAdapterStats *out) { ss_ode_sub_stats(((const OdeBackend *)self)->sub, out); }
+static void adapter_stats(const void *self, int copy, ssAdapterStats *out)
+{
+    ss_ode_sub_stats(((const OdeBackend *)self)->sub[copy], out);
+}
 
-static double time_of(const void *self) { return ss_ode_sub_time(((const OdeBackend *)self)->sub); }
-static const double *state_of(const void *self) { return ((const OdeBackend *)self)->x; }
-static ssStatus loads(void *self, ssLoads *out, ssError *err) { return ss_ode_sub_loads(((OdeBackend *)self)->sub, out, err); }
+static double time_of(const void *self) { return ss_ode_sub_time(((const OdeBackend *)self)->sub[0]); }
+static const double *state_of(const void *self) { return ((const OdeBackend *)self)->x[0]; }
+static const double *copy_state(const void *self, int k) { return ((const OdeBackend *)self)->x[k]; }
+static void phase_times(const void *self, ssRunPhaseTimes *out) { *out = ((const OdeBackend *)self)->phases; }
+static ssStatus loads(void *self, ssLoads *out, ssError *err) { return ss_ode_sub_loads(((OdeBackend *)self)->sub[0], out, err); }
 
-static int scene(const void *self, ssSceneStats *out)
+static int scene(const void *self, int copy, ssSceneStats *out)
 {
     const OdeBackend *r = self;
-    ode_scene_stats(r->scene, out);
-    return r->scene ? 1 : 0;
+    ode_scene_stats(r->scene[copy], out);
+    return r->scene[copy] ? 1 : 0;
 }
 
 static int scene_bodies(const void *self, ssBodyPose *out, int max)
 {
     const OdeBackend *r = self;
-    return ode_scene_bodies(r->scene, out, max);
+    return ode_scene_bodies(r->scene[0], out, max);
 }
 
 /* the obstacles' contact joints (their feedback is kept after the group is emptied), then the
@@ -241,9 +301,9 @@ static int contact_points(const void *self, double (*pf)[6], int max, int *n_obs
         ss_frame_vec_to_ned(&r->map, fe, pf[n] + 3);
     }
     *n_obstacle = n;
-    return n + ode_scene_contact_points(r->scene, pf + n, max - n);
+    return n + ode_scene_contact_points(r->scene[0], pf + n, max - n);
 }
 
 const ssRunBackend ss_run_backend_ode = {"ode", 1, create, destroy, step, time_of, state_of, loads,
                                          contact_now, contacts, scene, adapter_stats, scene_bodies, NULL,
-                                         contact_points};
+                                         contact_points, copy_state, phase_times};

@@ -15,4 +15,4 @@ static ssStatus loads(void *s, ssLoads *out, ssError *err) { return ss_sim_loads
 static void counters(const void *s, long *accepted, long *rejected) { ss_sim_counters(s, accepted, rejected); }
 
 const ssRunBackend ss_run_backend_ref = {"ref", 0, create, destroy, step, time_of, state_of, loads,
-                                         NULL, NULL, NULL, NULL, NULL, counters, NULL};
+                                         NULL, NULL, NULL, NULL, NULL, counters, NULL, NULL, NULL};

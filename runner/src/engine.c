@@ -10,6 +10,8 @@ struct ssRunEngine {
     const ssRunBackend *b;
     void *impl;
     const ssModel *model;
+    int copies;
+    int time_phases;
 };
 
 /* ---- backends ---- */
@@ -134,7 +136,44 @@ ssRunEngineOptions ss_default_run_engine_options(void)
     ssRunEngineOptions o;
     memset(&o, 0, sizeof o);
     o.frame = ss_default_world_frame();
+    o.copies = 1;
+    o.copy_spacing[0] = o.copy_spacing[1] = 25.0;
     return o;
+}
+
+/* ssRunEngineOptions' copies, copies_per_row, copy_spacing */
+static ssStatus check_copies(const ssRunBackend *b, const ssRunEngineOptions *o, ssError *err)
+{
+    if (o->copies < 1 || o->copies > SS_RUN_MAX_COPIES)
+        return ss_error_set(err, SS_ERR_INVALID, "copies", "copies = %d: expected 1..%d", o->copies, SS_RUN_MAX_COPIES);
+    if (o->copies > 1 && !b->copy_state)
+        return ss_error_set(err, SS_ERR_INVALID, "copies", "copies = %d: engine %s runs one copy only", o->copies,
+                            b->name);
+    if (o->copies_per_row < 0 || o->copies_per_row > SS_RUN_MAX_COPIES)
+        return ss_error_set(err, SS_ERR_INVALID, "copies_per_row", "copies_per_row = %d: expected 0 (one row) or 1..%d",
+                            o->copies_per_row, SS_RUN_MAX_COPIES);
+    for (int i = 0; i < 2; i++)
+        if (!(isfinite(o->copy_spacing[i]) && fabs(o->copy_spacing[i]) <= 1e6))
+            return ss_error_set(err, SS_ERR_INVALID, "copy_spacing", "copy_spacing[%d] = %g m: expected a finite offset within 1e6 m",
+                                i, o->copy_spacing[i]);
+    return SS_OK;
+}
+
+void ss_run_copy_offset(const ssRunEngineOptions *o, int k, double off_ned[3])
+{
+    const int per_row = o->copies_per_row > 0 ? o->copies_per_row : SS_RUN_MAX_COPIES;
+    off_ned[0] = (double)(k / per_row) * o->copy_spacing[0];
+    off_ned[1] = (double)(k % per_row) * o->copy_spacing[1];
+    off_ned[2] = 0.0;
+}
+
+int ss_run_copy_place(const ssRunEngineOptions *o, int k, double *x)
+{
+    if (k == 0) return 0;
+    double off[3];
+    ss_run_copy_offset(o, k, off);
+    for (int i = 0; i < 3; i++) x[i] += off[i];
+    return 1;
 }
 
 ssRunEngine *ss_run_engine_create(const ssRunBackend *b, const ssModel *model, const ssRunEngineOptions *opt,
@@ -151,6 +190,7 @@ ssRunEngine *ss_run_engine_create(const ssRunBackend *b, const ssModel *model, c
                      integ ? integ : "(null)", b->name, b->name, ss_run_integrator_names(b->name));
         return NULL;
     }
+    if (check_copies(b, &o, err) != SS_OK) return NULL;
     const ssScenario *sc = ss_model_scenario(model);
     if (!b->has_contact && (SS_SCENARIO_HAS_OBSTACLES(sc) || SS_SCENARIO_HAS_BODIES(sc))) {
         ss_error_set(err, SS_ERR_INVALID, "engine",
@@ -168,6 +208,8 @@ ssRunEngine *ss_run_engine_create(const ssRunBackend *b, const ssModel *model, c
     oi.integrator = integ;
     e->b = b;
     e->model = model;
+    e->copies = o.copies;
+    e->time_phases = o.time_phases;
     e->impl = b->create(model, &oi, err);
     if (!e->impl) {
         free(e);
@@ -246,7 +288,32 @@ int ss_run_engine_scene(const ssRunEngine *e, ssSceneStats *out)
 {
     if (!out) return 0;
     memset(out, 0, sizeof *out);
-    return e && e->b->scene ? e->b->scene(e->impl, out) : 0;
+    return e && e->b->scene ? e->b->scene(e->impl, 0, out) : 0;
+}
+
+int ss_run_engine_copies(const ssRunEngine *e) { return e ? e->copies : 0; }
+
+const double *ss_run_engine_copy_state(const ssRunEngine *e, int k)
+{
+    if (!e || k < 0 || k >= e->copies) return NULL;
+    return k == 0 ? e->b->state(e->impl) : e->b->copy_state(e->impl, k);
+}
+
+int ss_run_engine_copy_scene(const ssRunEngine *e, int k, ssSceneStats *out)
+{
+    if (!out) return 0;
+    memset(out, 0, sizeof *out);
+    if (!e || k < 0 || k >= e->copies || !e->b->scene) return 0;
+    return e->b->scene(e->impl, k, out);
+}
+
+int ss_run_engine_phase_times(const ssRunEngine *e, ssRunPhaseTimes *out)
+{
+    if (!out) return -1;
+    memset(out, 0, sizeof *out);
+    if (!e || !e->time_phases || !e->b->phase_times) return -1;
+    e->b->phase_times(e->impl, out);
+    return 0;
 }
 
 int ss_run_engine_times(const ssRunEngine *e, double *adapter_s, double *model_s)
@@ -254,10 +321,12 @@ int ss_run_engine_times(const ssRunEngine *e, double *adapter_s, double *model_s
     double a = 0.0, m = 0.0;
     int rc = -1;
     if (e && e->b->adapter_stats) {
-        ssAdapterStats st;
-        e->b->adapter_stats(e->impl, &st);
-        a = st.adapter_time;
-        m = st.model_time;
+        for (int k = 0; k < e->copies; k++) { /* summed over the copies */
+            ssAdapterStats st;
+            e->b->adapter_stats(e->impl, k, &st);
+            a += st.adapter_time;
+            m += st.model_time;
+        }
         rc = 0;
     }
     if (adapter_s) *adapter_s = a;

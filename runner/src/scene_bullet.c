@@ -61,7 +61,7 @@ void bullet_scene_destroy(BulletScene *s)
 }
 
 ssStatus bullet_scene_create(ssBulletWorld *w, ssBulletSub *sub, const ssScenario *sc, const ssWorldFrame *frame,
-                             BulletScene **out, ssError *err)
+                             const double *offset_ned, BulletScene **out, ssError *err)
 {
     *out = NULL;
     if (!SS_SCENARIO_HAS_BODIES(sc)) return SS_OK;
@@ -82,6 +82,8 @@ ssStatus bullet_scene_create(ssBulletWorld *w, ssBulletSub *sub, const ssScenari
         BFloe *f = &s->floe[i];
         double c[3], ce[3], half[3];
         for (int k = 0; k < 3; k++) c[k] = fd->first[k] + i * fd->spacing[k];
+        if (offset_ned)
+            for (int k = 0; k < 3; k++) c[k] += offset_ned[k];
         if (fd->afloat) c[2] = sc->env.sea_level_z + (fd->density / sc->env.water_density - 0.5) * fd->size[2];
         ss_frame_pos_from_ned(&s->map, c, ce);
         for (int j = 0; j < 3; j++) {
@@ -177,6 +179,14 @@ ssStatus bullet_scene_after_step(BulletScene *s, double dt, ssError *err)
         if (ss_bullet_floater_pose(s->buoy_fl, &ps, NULL) == SS_OK) run_buoy_after_step(&s->st, &ps, s->sc->env.sea_level_z);
     }
     return SS_OK;
+}
+
+double bullet_scene_floater_time(const BulletScene *s)
+{
+    double t = 0.0;
+    for (int i = 0; s && i < s->n; i++) t += ss_bullet_floater_time(s->floe[i].fl);
+    if (s && s->has_buoy) t += ss_bullet_floater_time(s->buoy_fl);
+    return t;
 }
 
 void bullet_scene_stats(const BulletScene *s, ssSceneStats *out)

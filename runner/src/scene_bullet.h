@@ -10,14 +10,17 @@
 
 typedef struct BulletScene BulletScene;
 
-/** Builds the bodies of sc->scene in the helper world w (frame `frame`); *out = NULL when the
+/** Builds the bodies of sc->scene in the helper world w (frame `frame`), the buoy on sub's hull,
+ *  offset by offset_ned (m; NULL: none; ssRunEngineOptions.copies); *out = NULL when the
  *  scenario has none. */
 ssStatus bullet_scene_create(ssBulletWorld *w, ssBulletSub *sub, const ssScenario *sc, const ssWorldFrame *frame,
-                             BulletScene **out, ssError *err);
+                             const double *offset_ned, BulletScene **out, ssError *err);
 /** Detaches and frees the floaters and the joint (the bodies belong to the helper world). */
 void bullet_scene_destroy(BulletScene *s);
 /** After stepSimulation: floater errors, energies, speeds, joint error and tension. */
 ssStatus bullet_scene_after_step(BulletScene *s, double dt, ssError *err);
+/** The floaters' wall time so far (ss_bullet_floater_time summed), s (0 when s is NULL). */
+double bullet_scene_floater_time(const BulletScene *s);
 /** The statistics so far (zeros when s is NULL). */
 void bullet_scene_stats(const BulletScene *s, ssSceneStats *out);
 /** The poses of the floes, then the buoy (NED), at most max; returns how many (0 for NULL). */

@@ -33,7 +33,9 @@ typedef struct Floe {
 struct OdeScene {
     dWorldID world;
     dSpaceID space;
-    ssOdeSub *sub;
+    ssOdeSub *sub;                /* this copy's (the buoy's hull) */
+    ssOdeSub *const *subs;        /* every copy's: the hulls the bodies may meet */
+    int n_subs;
     const ssScenario *sc;
     ssFrameMap map;
     double up[3], g;
@@ -51,7 +53,7 @@ struct OdeScene {
     /* contacts with scene bodies */
     dJointGroupID contacts;
     dJointFeedback fb[SCENE_MAX_JOINTS];
-    int fb_floe[SCENE_MAX_JOINTS];   /* the floe of a hull-floe contact, -1 for others */
+    int fb_floe[SCENE_MAX_JOINTS];   /* the floe of a hull-floe contact (any copy's hull), -1 for others */
     int fb_floe_is2[SCENE_MAX_JOINTS];
     double cpos[SCENE_MAX_JOINTS][3]; /* contact point, engine world (the viewer's contacts.csv) */
     int n_joints;
@@ -103,9 +105,10 @@ void ode_scene_destroy(OdeScene *s)
     free(s);
 }
 
-ssStatus ode_scene_create(dWorldID world, dSpaceID space, ssOdeSub *sub, const ssScenario *sc,
+ssStatus ode_scene_create(dWorldID world, dSpaceID space, const OdeSceneCopy *cp, const ssScenario *sc,
                           const ssWorldFrame *frame, OdeScene **out, ssError *err)
 {
+    ssOdeSub *sub = cp->subs[cp->copy];
     *out = NULL;
     if (!SS_SCENARIO_HAS_BODIES(sc)) return SS_OK;
     OdeScene *s = calloc(1, sizeof *s);
@@ -113,6 +116,8 @@ ssStatus ode_scene_create(dWorldID world, dSpaceID space, ssOdeSub *sub, const s
     s->world = world;
     s->space = space;
     s->sub = sub;
+    s->subs = cp->subs;
+    s->n_subs = cp->n_subs;
     s->sc = sc;
     s->def = ss_default_ode_def();
     s->g = sc->env.gravity;
@@ -127,6 +132,8 @@ ssStatus ode_scene_create(dWorldID world, dSpaceID space, ssOdeSub *sub, const s
         Floe *f = &s->floe[i];
         double c[3], ce[3];
         for (int k = 0; k < 3; k++) c[k] = fd->first[k] + i * fd->spacing[k];
+        if (cp->offset)
+            for (int k = 0; k < 3; k++) c[k] += cp->offset[k];
         if (fd->afloat) c[2] = sc->env.sea_level_z + (fd->density / sc->env.water_density - 0.5) * fd->size[2];
         ss_frame_pos_from_ned(&s->map, c, ce);
         for (int j = 0; j < 3; j++) { /* level floe: body axes = world axes; NED edges -> engine axes */
@@ -226,12 +233,21 @@ ssStatus ode_scene_prestep(OdeScene *s, double dt, ssError *err)
     return SS_OK;
 }
 
+/* the copy's sub whose hull body is b, NULL if none */
+static const ssOdeSub *hull_of(const OdeScene *s, dBodyID b)
+{
+    for (int k = 0; b && k < s->n_subs; k++)
+        if (b == ss_ode_sub_body(s->subs[k])) return s->subs[k];
+    return NULL;
+}
+
 static double body_mass_of(const OdeScene *s, dBodyID b)
 {
     if (!b) return INFINITY;
-    if (b == ss_ode_sub_body(s->sub)) {
+    const ssOdeSub *h = hull_of(s, b);
+    if (h) {
         ssOdeApplied a;
-        ss_ode_sub_applied(s->sub, &a);
+        ss_ode_sub_applied(h, &a);
         return a.split.engine_mass;
     }
     dMass m;
@@ -256,8 +272,8 @@ int ode_scene_near(OdeScene *s, dGeomID g1, dGeomID g2, dJointGroupID group, dou
     const double m1 = body_mass_of(s, b1), m2 = body_mass_of(s, b2);
     const double M = isinf(m1) ? m2 : isinf(m2) ? m1 : m1 * m2 / (m1 + m2);
     const ssContactLaw law = ss_contact_law_from_period(M, s->def.contact_period, s->def.contact_damping_ratio);
-    const dBodyID hull = ss_ode_sub_body(s->sub);
-    const int hull_floe = (b1 == hull && f2 >= 0) ? f2 : (b2 == hull && f1 >= 0) ? f1 : -1;
+    const int hull2 = hull_of(s, b2) != NULL;
+    const int hull_floe = (f2 >= 0 && hull_of(s, b1)) ? f2 : (hull2 && f1 >= 0) ? f1 : -1;
     for (int i = 0; i < n && s->n_joints < SCENE_MAX_JOINTS; i++) {
         ss_ode_contact_surface_law(&law, dt, n, s->def.contact_mu, &c[i].surface);
         dJointID j = dJointCreateContact(s->world, s->contacts, &c[i]);
@@ -265,7 +281,7 @@ int ode_scene_near(OdeScene *s, dGeomID g1, dGeomID g2, dJointGroupID group, dou
         dJointSetFeedback(j, &s->fb[s->n_joints]);
         for (int k = 0; k < 3; k++) s->cpos[s->n_joints][k] = c[i].geom.pos[k];
         s->fb_floe[s->n_joints] = hull_floe;
-        s->fb_floe_is2[s->n_joints] = b2 != hull;
+        s->fb_floe_is2[s->n_joints] = !hull2;
         s->n_joints++;
     }
     return 1;

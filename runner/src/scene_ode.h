@@ -11,15 +11,27 @@
 
 typedef struct OdeScene OdeScene;
 
-/** Builds the bodies of sc->scene in `world`/`space` (world gravity off: the scene applies the
- *  bodies' weights itself), frame `frame`. *out = NULL when the scenario has no bodies. */
-ssStatus ode_scene_create(dWorldID world, dSpaceID space, ssOdeSub *sub, const ssScenario *sc,
+/** Which copy of the scenario a scene is (ssRunEngineOptions.copies). */
+typedef struct OdeSceneCopy {
+    ssOdeSub *const *subs;   /**< every copy's sub: the hulls its bodies may meet (kept, must
+                                  outlive the scene) */
+    int n_subs;
+    int copy;                /**< this scene's copy: the buoy's hull is subs[copy] */
+    const double *offset;    /**< NED offset of its bodies from the scenario's positions, m
+                                  (NULL: none, copy 0) */
+} OdeSceneCopy;
+
+/** Builds the bodies of sc->scene for copy cp in `world`/`space` (world gravity off: the scene
+ *  applies the bodies' weights itself), frame `frame`. *out = NULL when the scenario has no
+ *  bodies. */
+ssStatus ode_scene_create(dWorldID world, dSpaceID space, const OdeSceneCopy *cp, const ssScenario *sc,
                           const ssWorldFrame *frame, OdeScene **out, ssError *err);
 void ode_scene_destroy(OdeScene *s);
 /** Before dSpaceCollide: weights, buoyancy and drag of every body; the buoy's anchor check. */
 ssStatus ode_scene_prestep(OdeScene *s, double dt, ssError *err);
-/** From the runner's collision callback: handles every pair with a scene body (contact joints in
- *  `group`), returns 1 if the pair was the scene's, 0 otherwise. */
+/** From the runner's collision callback: handles every pair with one of this scene's bodies
+ *  (and any copy's hull, another scene body or an obstacle; contact joints in `group`), returns 1
+ *  if the pair was the scene's, 0 otherwise. */
 int ode_scene_near(OdeScene *s, dGeomID g1, dGeomID g2, dJointGroupID group, double dt);
 /** After dWorldStep: statistics (energies, speeds, joint error, tension, hull work). */
 void ode_scene_after_step(OdeScene *s, double dt);

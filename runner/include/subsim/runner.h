@@ -7,6 +7,13 @@
  *     own world — the boat, the obstacles (ice box, seabed plane), the scene bodies (floes,
  *     buoy) — and returns a typed opaque handle (ssRunEngine). Step, state, loads, contacts and
  *     body poses are read through it; nothing of an engine's types shows here.
+ *   - Copies (ssRunEngineOptions.copies): up to SS_RUN_MAX_COPIES copies of the scenario's boat
+ *     and scene bodies in ONE world on a grid, the obstacles shared (`subsim bench scene`: 16
+ *     boats and 32 floes). One copy is the plain run, bit for bit. The queries read copy 0
+ *     (ss_run_engine_copy_state / _copy_scene the others); ss_run_engine_times sums all copies.
+ *     Hull-hull contact between copies: none in ODE (the hulls pass through each other), Bullet's
+ *     defaults in Bullet (it collides every body pair); copies are meant to be far enough apart
+ *     never to meet.
  *   - One step loop (ss_runner_loop) with observers: a struct of callbacks and a user pointer
  *     (ssRunObserver), called at the start, at every output sample, after every step and at the
  *     end. Results files, statistics, compare's sampling, the bench's timing and a viewer's
@@ -78,15 +85,29 @@ typedef struct ssRunEngineOptions {
                                      the engine's default */
     ssWorldFrame frame;         /**< the engine world's up axis and sea level (default z up,
                                      sea at 0); ignored by ref */
+    int copies;                 /**< copies of the scenario's boat and scene bodies in ONE world
+                                     (default 1, 1..SS_RUN_MAX_COPIES; ref: 1 only). Copy k sits
+                                     at north (k / copies_per_row) copy_spacing[0], east
+                                     (k % copies_per_row) copy_spacing[1] from the scenario's
+                                     positions (its boat's start, its floes and buoy); the
+                                     obstacles (ice box, seabed plane) are built once and shared */
+    int copies_per_row;         /**< copies per row of the grid (default 0: all in one row) */
+    double copy_spacing[2];     /**< NED offset between neighbouring copies: [0] north between
+                                     rows, [1] east within a row, m (default 25, 25) */
+    int time_phases;            /**< nonzero: measure the step's phases (ss_run_engine_phase_times;
+                                     default 0: no extra clock calls) */
 } ssRunEngineOptions;
-/** integrator NULL, z up, sea at 0. */
+/** Most copies of a scenario in one world (ssRunEngineOptions.copies). */
+#define SS_RUN_MAX_COPIES 64
+/** integrator NULL, z up, sea at 0, one copy (per row 0, spacing 25 m, 25 m), phases not timed. */
 ssRunEngineOptions ss_default_run_engine_options(void);
 
 /** Builds the scenario's world on backend b for `model` (which must outlive the engine): the
- *  boat at its initial state, the obstacles and the scene bodies. o may be NULL (defaults).
+ *  boat at its initial state, the obstacles and the scene bodies (o->copies copies of the boat
+ *  and the scene bodies). o may be NULL (defaults).
  *  SS_ERR_INVALID (field "integrator": not one of the engine's; field "engine": the scenario
- *  has obstacles or scene bodies and the backend no contact), SS_ERR_NOMEM, or the adapter's
- *  error. */
+ *  has obstacles or scene bodies and the backend no contact; fields "copies", "copies_per_row",
+ *  "copy_spacing": out of range, or copies > 1 on ref), SS_ERR_NOMEM, or the adapter's error. */
 ssRunEngine *ss_run_engine_create(const ssRunBackend *b, const ssModel *model,
                                   const ssRunEngineOptions *o, ssError *err);
 /** Destroys the world and everything in it. NULL: no-op. */
@@ -131,8 +152,33 @@ int ss_run_engine_contacts(ssRunEngine *e, ssContactStats *out, ssError *err);
 /** Scene statistics (floes, buoy): 1 when the run has scene bodies (out filled), 0 otherwise. */
 int ss_run_engine_scene(const ssRunEngine *e, ssSceneStats *out);
 /** Wall time so far in the adapter (the whole prestep/substep work) and in common/'s load path
- *  inside it, s; 0, or -1 when the backend does not measure it (ref). */
+ *  inside it, s, summed over all copies; 0, or -1 when the backend does not measure it (ref). */
 int ss_run_engine_times(const ssRunEngine *e, double *adapter_s, double *model_s);
+
+/** Copies of the scenario in e's world (ssRunEngineOptions.copies; 0 for NULL). The other
+ *  queries (state, time, loads, contacts, scene, bodies, contact points) are copy 0's, except
+ *  ss_run_engine_times (all copies). */
+int ss_run_engine_copies(const ssRunEngine *e);
+/** Copy k's state vector (as ss_run_engine_state; copy 0's is ss_run_engine_state's); NULL if
+ *  k is out of range. */
+const double *ss_run_engine_copy_state(const ssRunEngine *e, int k);
+/** Copy k's scene statistics, as ss_run_engine_scene (0 when k is out of range). */
+int ss_run_engine_copy_scene(const ssRunEngine *e, int k, ssSceneStats *out);
+
+/** Wall time so far in the phases of the steps, all copies, s (ssRunEngineOptions.time_phases). */
+typedef struct ssRunPhaseTimes {
+    double floaters_s;  /**< the scene bodies' buoyancy and drag (ODE: their prestep; Bullet:
+                             ss_bullet_floater_time, inside stepSimulation) */
+    double subs_s;      /**< the subs' adapter work (their prestep / substep work) */
+    double collide_s;   /**< ODE: dSpaceCollide with its callback; NaN for Bullet (inside
+                             stepSimulation) */
+    double solver_s;    /**< ODE: dWorldStep / dWorldQuickStep and emptying the contact joints;
+                             Bullet: stepSimulation less the subs and the floaters (its
+                             collision and solver) */
+} ssRunPhaseTimes;
+/** The phase times so far: 0 (out filled), -1 when they were not measured (time_phases 0, or
+ *  the backend does not measure them: ref), out zeros then. */
+int ss_run_engine_phase_times(const ssRunEngine *e, ssRunPhaseTimes *out);
 
 /** Accepted and rejected steps of an adaptive integrator so far (ref adaptive; 0 for the others).
  *  Either pointer may be NULL. */
