@@ -3,16 +3,8 @@
 pkg_check_modules(JANSSON REQUIRED IMPORTED_TARGET jansson)
 add_library(subsim_bench STATIC bench_tank.c bench_scenario.c bench_scene.c)
 target_include_directories(subsim_bench PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+# every engine through the runner layer (the scene benchmark too: its copies, subsim/runner.h)
 target_link_libraries(subsim_bench PUBLIC subsim::common subsim::io subsim::runner PkgConfig::JANSSON)
-# the scene benchmark drives the adapters directly
-if(TARGET subsim::ode)
-  target_link_libraries(subsim_bench PUBLIC subsim::ode)
-  target_compile_definitions(subsim_bench PRIVATE SUBSIM_HAVE_ODE=1)
-endif()
-if(TARGET subsim::bullet)
-  target_link_libraries(subsim_bench PUBLIC subsim::bullet)
-  target_compile_definitions(subsim_bench PRIVATE SUBSIM_HAVE_BULLET=1)
-endif()
 
 add_custom_target(bench
   COMMAND $<TARGET_FILE:subsim> bench tank --json > ${CMAKE_CURRENT_BINARY_DIR}/tank.json

@@ -172,7 +172,8 @@ typedef struct ssRunPhaseTimes {
     double subs_s;      /**< the subs' adapter work (their prestep / substep work) */
     double collide_s;   /**< ODE: dSpaceCollide with its callback; NaN for Bullet (inside
                              stepSimulation) */
-    double solver_s;    /**< ODE: dWorldStep / dWorldQuickStep and emptying the contact joints;
+    double solver_s;    /**< ODE: dWorldStep / dWorldQuickStep, then the contact measures and
+                             the scene bodies' bookkeeping (which empties their contact joints);
                              Bullet: stepSimulation less the subs and the floaters (its
                              collision and solver) */
 } ssRunPhaseTimes;
