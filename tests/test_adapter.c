@@ -609,6 +609,36 @@ static void test_step_helpers(void)
     SS_CHECK_NEAR("adapter estimate: own cost 0.34 us per step, s", 700 * (0.6e-6 + 0.34e-6), ad, 1e-12);
 }
 
+/* ss_quat_from_matrix (subsim/quat.h): the inverse of ss_quat_to_matrix up to the sign, unit
+ * length, the pivot's component positive; the half turns take the axis pivots. */
+static void test_quat_from_matrix(void)
+{
+    double worst = 0, worst_n = 0;
+    int sign_ok = 1;
+    for (int trial = 0; trial < 1000; trial++) {
+        double x[13], R[3][3], q[4];
+        random_state(x);
+        ss_quat_to_matrix(x + 3, R);
+        ss_quat_from_matrix(SS_CONST_M3(R), q);
+        worst = fmax(worst, quat_dist(x + 3, q));
+        worst_n = fmax(worst_n, fabs(sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]) - 1.0));
+        const double tr = R[0][0] + R[1][1] + R[2][2];
+        if (tr >= R[0][0] && tr >= R[1][1] && tr >= R[2][2]) sign_ok &= q[0] > 0.0;
+    }
+    printf("quat_from_matrix: 1000 random rotations: 1 - |q.q'| %.2g, | |q| - 1 | %.2g\n", worst, worst_n);
+    SS_CHECK_NEAR("matrix -> quaternion inverts ss_quat_to_matrix", 0.0, worst, 1e-15);
+    SS_CHECK_NEAR("unit quaternion", 0.0, worst_n, 1e-15);
+    SS_CHECK("w > 0 when the trace is the largest pivot", sign_ok);
+    const double X[3][3] = {{1, 0, 0}, {0, -1, 0}, {0, 0, -1}}, Z[3][3] = {{-1, 0, 0}, {0, -1, 0}, {0, 0, 1}};
+    double qx[4], qz[4], qi[4];
+    ss_quat_from_matrix(X, qx);
+    ss_quat_from_matrix(Z, qz);
+    ss_quat_from_matrix((const double[3][3]){{1, 0, 0}, {0, 1, 0}, {0, 0, 1}}, qi);
+    SS_CHECK("half turn about x = (0, 1, 0, 0)", qx[0] == 0.0 && qx[1] == 1.0 && qx[2] == 0.0 && qx[3] == 0.0);
+    SS_CHECK("half turn about z = (0, 0, 0, 1)", qz[0] == 0.0 && qz[1] == 0.0 && qz[2] == 0.0 && qz[3] == 1.0);
+    SS_CHECK("identity = (1, 0, 0, 0)", qi[0] == 1.0 && qi[1] == 0.0 && qi[2] == 0.0 && qi[3] == 0.0);
+}
+
 int main(void)
 {
     test_frames_roundtrip();
@@ -619,5 +649,6 @@ int main(void)
     test_wrench();
     test_nu_dot();
     test_step_helpers();
+    test_quat_from_matrix();
     return ss_test_finish("adapter");
 }

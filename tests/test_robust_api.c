@@ -73,6 +73,9 @@ static int r_quat(void)
     ss_quat_from_euler(r, NULL);
     ss_quat_to_matrix(NULL, R);
     ss_quat_to_matrix(q, NULL);
+    const double I[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+    ss_quat_from_matrix(NULL, q);
+    ss_quat_from_matrix(I, NULL);
     return 1;
 }
 static int r_tank(void)

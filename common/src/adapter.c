@@ -18,38 +18,6 @@ static void quat_normalise(double q[4])
         for (int i = 0; i < 4; i++) q[i] /= n;
 }
 
-/* Quaternion of a proper rotation matrix (Shepperd's method: the largest pivot). */
-static void quat_from_matrix(const double R[3][3], double q[4])
-{
-    double tr = R[0][0] + R[1][1] + R[2][2];
-    if (tr >= R[0][0] && tr >= R[1][1] && tr >= R[2][2]) {
-        double s = 2.0 * sqrt(1.0 + tr);
-        q[0] = 0.25 * s;
-        q[1] = (R[2][1] - R[1][2]) / s;
-        q[2] = (R[0][2] - R[2][0]) / s;
-        q[3] = (R[1][0] - R[0][1]) / s;
-    } else if (R[0][0] >= R[1][1] && R[0][0] >= R[2][2]) {
-        double s = 2.0 * sqrt(1.0 + R[0][0] - R[1][1] - R[2][2]);
-        q[0] = (R[2][1] - R[1][2]) / s;
-        q[1] = 0.25 * s;
-        q[2] = (R[0][1] + R[1][0]) / s;
-        q[3] = (R[0][2] + R[2][0]) / s;
-    } else if (R[1][1] >= R[2][2]) {
-        double s = 2.0 * sqrt(1.0 + R[1][1] - R[0][0] - R[2][2]);
-        q[0] = (R[0][2] - R[2][0]) / s;
-        q[1] = (R[0][1] + R[1][0]) / s;
-        q[2] = 0.25 * s;
-        q[3] = (R[1][2] + R[2][1]) / s;
-    } else {
-        double s = 2.0 * sqrt(1.0 + R[2][2] - R[0][0] - R[1][1]);
-        q[0] = (R[1][0] - R[0][1]) / s;
-        q[1] = (R[0][2] + R[2][0]) / s;
-        q[2] = (R[1][2] + R[2][1]) / s;
-        q[3] = 0.25 * s;
-    }
-    quat_normalise(q);
-}
-
 /* ---- frames ------------------------------------------------------------------------------- */
 
 ssWorldFrame ss_default_world_frame(void)
@@ -86,7 +54,7 @@ ssStatus ss_frame_map_init(ssFrameMap *map, const ssWorldFrame *frame, double ne
     map->C[0][i] = 1.0;   /* north = +e_i */
     map->C[1][j] = -s;    /* east  = -s e_j */
     map->C[2][k] = -s;    /* down  = -s e_k = -up */
-    quat_from_matrix(SS_CM3(map->C), map->c_quat);
+    ss_quat_from_matrix(SS_CM3(map->C), map->c_quat);
     /* z_ned = -up.p + o_z; the sea (up.p = sea_level) at ned_sea_z */
     map->origin[2] = ned_sea_z + frame->sea_level;
     return SS_OK;

@@ -167,41 +167,10 @@ void run_contact_stats_add(ssContactStats *st, const ssContactNow *now)
     st->final_contact_force = now->force;
 }
 
-/* unit quaternion (w, x, y, z) of a proper rotation matrix (Shepperd's method) */
-void run_quat_from_matrix(const double R[3][3], double q[4])
-{
-    const double tr = R[0][0] + R[1][1] + R[2][2];
-    if (tr > 0.0) {
-        const double s = 2.0 * sqrt(tr + 1.0);
-        q[0] = 0.25 * s;
-        q[1] = (R[2][1] - R[1][2]) / s;
-        q[2] = (R[0][2] - R[2][0]) / s;
-        q[3] = (R[1][0] - R[0][1]) / s;
-    } else if (R[0][0] > R[1][1] && R[0][0] > R[2][2]) {
-        const double s = 2.0 * sqrt(1.0 + R[0][0] - R[1][1] - R[2][2]);
-        q[0] = (R[2][1] - R[1][2]) / s;
-        q[1] = 0.25 * s;
-        q[2] = (R[0][1] + R[1][0]) / s;
-        q[3] = (R[0][2] + R[2][0]) / s;
-    } else if (R[1][1] > R[2][2]) {
-        const double s = 2.0 * sqrt(1.0 + R[1][1] - R[0][0] - R[2][2]);
-        q[0] = (R[0][2] - R[2][0]) / s;
-        q[1] = (R[0][1] + R[1][0]) / s;
-        q[2] = 0.25 * s;
-        q[3] = (R[1][2] + R[2][1]) / s;
-    } else {
-        const double s = 2.0 * sqrt(1.0 + R[2][2] - R[0][0] - R[1][1]);
-        q[0] = (R[1][0] - R[0][1]) / s;
-        q[1] = (R[0][2] + R[2][0]) / s;
-        q[2] = (R[1][2] + R[2][1]) / s;
-        q[3] = 0.25 * s;
-    }
-}
-
 void run_body_pose(const ssFloaterPose *ps, ssBodyKind kind, int index, ssBodyPose *out)
 {
     out->kind = kind;
     out->index = index;
     memcpy(out->pos, ps->position, sizeof out->pos);
-    run_quat_from_matrix(ps->R, out->quat);
+    ss_quat_from_matrix(ps->R, out->quat);
 }

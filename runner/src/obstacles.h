@@ -48,8 +48,4 @@ void run_contact_stats_add(ssContactStats *st, const ssContactNow *now);
 /* A floater's pose (NED) as a body pose for viewers. */
 void run_body_pose(const ssFloaterPose *ps, ssBodyKind kind, int index, ssBodyPose *out);
 
-/* Unit quaternion (w, x, y, z) of a proper rotation matrix R (Shepperd's method: the largest
- * pivot). The sign is the pivot's: negate it for w >= 0. */
-void run_quat_from_matrix(const double R[3][3], double q[4]);
-
 #endif

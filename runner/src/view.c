@@ -39,7 +39,7 @@ fail:
 /* rotation matrix -> unit quaternion (w, x, y, z), w >= 0 */
 static void mat_to_quat(const double R[3][3], double *q)
 {
-    run_quat_from_matrix(R, q);
+    ss_quat_from_matrix(R, q);
     if (q[0] < 0)
         for (int k = 0; k < 4; k++) q[k] = -q[k];
 }
