@@ -11,6 +11,8 @@
 
 #include "ss_test.h"
 
+int ss_test_failures = 0, ss_test_checks = 0; /* the program's (SS_TEST_SHARED_COUNTERS) */
+
 #define PI 3.14159265358979323846
 #define DEG (PI / 180.0)
 
@@ -40,22 +42,133 @@ void motion_large_push(const ssMassProps *cur, const ssLoads *L, ssMassProps *mp
     for (int i = 0; i < 6; i++) ma[i][i] *= 1.3;
 }
 
-void motion_stats_of(const ssAdapterStats *st, const ssAddedMassSplit *split, const ssMassProps *mass, int has_axes,
-                     MotionStats *o)
+/* one sub of an engine in its own world (MotionEngine) */
+typedef struct MotionSub {
+    const MotionEngine *e;
+    void *world, *sub;
+} MotionSub;
+
+static MotionSub *sub_create(const MotionEngine *e, const ssModel *m, const MotionOpts *o, ssError *err)
 {
-    o->steps = st->steps;
-    o->rho_start = st->spectral_radius_start;
-    o->rho_unbalanced = st->spectral_radius_unbalanced;
-    o->scale = st->added_mass_scale;
-    o->rho_max = st->spectral_radius_max;
-    o->rho_exceeded = st->spectral_radius_exceeded;
-    o->com_shift_max = st->com_shift_max;
-    o->axes_turn_max = has_axes ? st->axes_turn_max : (double)NAN;
-    o->adapter_time = st->adapter_time;
-    o->model_time = st->model_time;
-    o->engine_mass = split->engine_mass;
-    o->alpha = split->alpha;
-    o->mass = mass->mass;
+    ssAdapterSettings a = ss_default_adapter_settings();
+    if (o->predicted) a.accel = SS_ADAPTER_ACCEL_PREDICTED;
+    if (o->no_shape) a.hull_shape = SS_HULL_COLLISION_NONE;
+    MotionSub *h = calloc(1, sizeof *h);
+    if (!h) return NULL;
+    h->e = e;
+    h->world = e->world_create(&o->frame);
+    h->sub = e->sub_create(h->world, m, &o->frame, &a, err);
+    if (!h->sub) {
+        e->world_destroy(h->world);
+        free(h);
+        return NULL;
+    }
+    return h;
+}
+
+static void sub_destroy(MotionSub *h)
+{
+    h->e->sub_destroy(h->sub);
+    h->e->world_destroy(h->world);
+    free(h);
+}
+
+static ssStatus sub_frame(MotionSub *h, double dt, int n, ssError *err) { return h->e->frame(h->world, h->sub, dt, n, err); }
+
+/* the sub's state (sim.h's vector) and its MotionStats, from the engine's adapter core */
+static ssStatus sub_state(const MotionSub *h, double x[SS_MAX_STATE], ssError *err)
+{
+    return ss_adapter_core_state(h->e->core(h->sub), x, err);
+}
+
+static void sub_stats(const MotionSub *h, MotionStats *o)
+{
+    const ssAdapterCore *c = h->e->core(h->sub);
+    ssAdapterStats st;
+    ss_adapter_core_stats(c, &st);
+    o->steps = st.steps;
+    o->rho_start = st.spectral_radius_start;
+    o->rho_unbalanced = st.spectral_radius_unbalanced;
+    o->scale = st.added_mass_scale;
+    o->rho_max = st.spectral_radius_max;
+    o->rho_exceeded = st.spectral_radius_exceeded;
+    o->com_shift_max = st.com_shift_max;
+    o->axes_turn_max = h->e->has_axes ? st.axes_turn_max : (double)NAN;
+    o->adapter_time = st.adapter_time;
+    o->model_time = st.model_time;
+    o->engine_mass = c->em->split.engine_mass;
+    o->alpha = c->em->split.alpha;
+    o->mass = c->em->mass.mass;
+}
+
+void motion_lively_state(double x[SS_MAX_STATE])
+{
+    const double nu[6] = {1.0, 0.2, -0.3, 0.3, -0.2, 0.4};
+    for (int i = 0; i < 6; i++) x[7 + i] = nu[i];
+    double q[4];
+    ss_quat_from_euler((const double[3]){10 * DEG, -15 * DEG, 30 * DEG}, q);
+    for (int i = 0; i < 4; i++) x[3 + i] = q[i];
+}
+
+const double motion_hull_points[MOTION_HULL_POINTS][3] = {{1.755, 0, 0}, {-1.755, 0, 0}, {0.6, 0, 0.57}, {0.0, 0.1, -0.24}};
+
+void motion_points_diff(const MotionPoints *a, const MotionPoints *b, double *dpos, double *dvel)
+{
+    for (int k = 0; k < MOTION_HULL_POINTS; k++)
+        for (int i = 0; i < 3; i++) {
+            *dpos = fmax(*dpos, fabs(a->pos[k][i] - b->pos[k][i]));
+            *dvel = fmax(*dvel, fabs(a->vel[k][i] - b->vel[k][i]));
+        }
+}
+
+ssStatus motion_probe_push(const MotionProbe *p, const ssMassProps *mp, const double ma[6][6], double *dpos,
+                           double *dvel, ssError *err)
+{
+    p->snap(p->sub, p->a);
+    const ssStatus st = p->e->set_mass(p->sub, mp, ma, err);
+    p->snap(p->sub, p->b);
+    p->diff(p->a, p->b, dpos, dvel);
+    return st;
+}
+
+void motion_push_run_checks(const char *what, double com_shift_max, double worst_pos, double worst_vel)
+{
+    char name[96];
+    SS_CHECK("the blow moves the COM", com_shift_max > 1e-6);
+    snprintf(name, sizeof name, "hull geometry across %s (m)", what);
+    SS_CHECK_NEAR(name, 0.0, worst_pos, MOTION_PUSH_POS_TOL);
+    snprintf(name, sizeof name, "hull-point velocities across %s (m/s)", what);
+    SS_CHECK_NEAR(name, 0.0, worst_vel, MOTION_PUSH_VEL_TOL);
+}
+
+void motion_push_large(const MotionProbe *p, double vel_tol, ssMassProps *mp, double ma[6][6])
+{
+    ssError err = {0};
+    ssLoads L;
+    SS_CHECK_EQ_INT("loads before the large push", SS_OK, p->e->loads(p->sub, &L, &err));
+    motion_large_push(&p->e->core(p->sub)->em->mass, &L, mp, ma);
+    double dp, dv;
+    SS_CHECK_EQ_INT("large push", SS_OK, motion_probe_push(p, mp, SS_CONST_M6(ma), &dp, &dv, &err));
+    printf("mass push (large: mass x0.6, COM moved 12 cm, rotated tensor): hull moved %.2g m, velocity jump %.2g m/s\n", dp, dv);
+    SS_CHECK_NEAR("large push: hull geometry (m)", 0.0, dp, 1e-9);
+    SS_CHECK_NEAR("large push: hull-point velocities (m/s)", 0.0, dv, vel_tol);
+}
+
+double motion_push_invalid(const MotionProbe *p, const ssMassProps *mp, const double ma[6][6], ssError *first)
+{
+    ssMassProps bad = *mp;
+    bad.inertia[0][1] = bad.inertia[1][0] = 200.0;
+    p->snap(p->sub, p->a);
+    SS_CHECK_EQ_INT("non-positive-definite tensor rejected", SS_ERR_INVALID, p->e->set_mass(p->sub, &bad, ma, first));
+    bad = *mp;
+    bad.mass = NAN;
+    ssError err = {0};
+    SS_CHECK_EQ_INT("NaN mass rejected", SS_ERR_INVALID, p->e->set_mass(p->sub, &bad, ma, &err));
+    SS_CHECK("names boat.mass", strcmp(err.field, "boat.mass") == 0);
+    p->snap(p->sub, p->b);
+    double dp, dv;
+    p->diff(p->a, p->b, &dp, &dv);
+    return dp + dv;
 }
 
 MotionOpts motion_default_opts(void)
@@ -136,7 +249,7 @@ MotionRun motion_run(const MotionEngine *e, const ssModel *m, int sub, const Mot
     MotionRun r;
     memset(&r, 0, sizeof r);
     ssError err = {0};
-    void *h = e->create(m, o, &err);
+    MotionSub *h = sub_create(e, m, o, &err);
     if (!h) {
         fprintf(stderr, "%s: create: %s\n", e->name, err.message);
         ss_test_failures++;
@@ -147,7 +260,7 @@ MotionRun motion_run(const MotionEngine *e, const ssModel *m, int sub, const Mot
     r.ok = 1;
     const double t0 = now_s();
     for (int k = 0; k < ref->n; k++) {
-        if (e->state(h, x, &err) != SS_OK) {
+        if (sub_state(h, x, &err) != SS_OK) {
             fprintf(stderr, "%s run: %s\n", e->name, err.message);
             r.ok = 0;
             break;
@@ -160,15 +273,15 @@ MotionRun motion_run(const MotionEngine *e, const ssModel *m, int sub, const Mot
         r.dz = fmax(r.dz, fabs(x[2] - ref->z[k]));
         r.dpitch = fmax(r.dpitch, fabs(p - ref->pitch[k]));
         if (k == ref->n - 1) break;
-        if (e->frame(h, 1e-3, sub, &err) != SS_OK) {
+        if (sub_frame(h, 1e-3, sub, &err) != SS_OK) {
             fprintf(stderr, "%s step: %s\n", e->name, err.message);
             r.ok = 0;
             break;
         }
     }
     r.wall = now_s() - t0;
-    e->stats(h, &r.stats);
-    e->destroy(h);
+    sub_stats(h, &r.stats);
+    sub_destroy(h);
     SS_CHECK("engine run completed", r.ok);
     return r;
 }
@@ -330,25 +443,25 @@ static Hist hist_engine(const MotionEngine *e, const ssModel *m, double T, int s
 {
     Hist h = hist_alloc(T);
     ssError err = {0};
-    void *s = e->create(m, o, &err);
+    MotionSub *s = sub_create(e, m, o, &err);
     *vmax = 0.0;
     *finite = s != NULL;
     if (!s) fprintf(stderr, "%s: create: %s\n", e->name, err.message);
-    if (s && stats) e->stats(s, stats);
+    if (s && stats) sub_stats(s, stats);
     double x[SS_MAX_STATE];
     for (int k = 0; s && k < h.n; k++) {
-        if (e->state(s, x, &err) != SS_OK) {
+        if (sub_state(s, x, &err) != SS_OK) {
             *finite = 0;
             break;
         }
         memcpy(h.x + 13 * k, x, 13 * sizeof(double));
         for (int j = 7; j < 13; j++) *vmax = fmax(*vmax, fabs(x[j]));
-        if (k < h.n - 1 && e->frame(s, 1e-3, sub, &err) != SS_OK) {
+        if (k < h.n - 1 && sub_frame(s, 1e-3, sub, &err) != SS_OK) {
             *finite = 0;
             break;
         }
     }
-    if (s) e->destroy(s);
+    if (s) sub_destroy(s);
     return h;
 }
 
@@ -400,7 +513,7 @@ void motion_test_tumbling(const MotionEngine *e)
 
 /* ---- added-mass stability -------------------------------------------------------------------- */
 
-void motion_test_added_mass(const MotionEngine *e, void (*extra)(const ssModel *m, double ratio))
+void motion_test_added_mass(const MotionEngine *e)
 {
     const double ratios[2] = {5.0, 30.0};
     for (int k = 0; k < 2; k++) {
@@ -433,7 +546,7 @@ void motion_test_added_mass(const MotionEngine *e, void (*extra)(const ssModel *
         SS_CHECK("added mass: the boat rises", rise > 0.5);
         SS_CHECK_NEAR("added mass: follows the reference within 3 % of the rise at 1 ms (m)", 0.0, dz1, 0.03 * rise);
         SS_CHECK_NEAR("added mass: first-order convergence (1 -> 0.5 ms)", 1.0, log2(dz1 / dz2), 0.35);
-        if (extra) extra(m, ratios[k]);
+        if (e->added_mass_extra) e->added_mass_extra(m, ratios[k]);
         free(ref.x);
         free(h1.x);
         free(h2.x);
@@ -449,7 +562,7 @@ void motion_test_long(const MotionEngine *e)
     ssModel *m = motion_model_or_die(&sc);
     MotionOpts o = motion_default_opts();
     ssError err = {0};
-    void *s = e->create(m, &o, &err);
+    MotionSub *s = sub_create(e, m, &o, &err);
     SS_CHECK("long run: create", s != NULL);
     if (!s) {
         ss_model_destroy(m);
@@ -458,25 +571,42 @@ void motion_test_long(const MotionEngine *e)
     double x[SS_MAX_STATE] = {0}, t0 = now_s(), vmax = 0;
     int ok = 1;
     for (long i = 0; i < 600000 && ok; i++) {
-        if (e->frame(s, 1e-3, 1, &err) != SS_OK) {
+        if (sub_frame(s, 1e-3, 1, &err) != SS_OK) {
             fprintf(stderr, "long run, step %ld: %s\n", i, err.message);
             ok = 0;
             break;
         }
         if (i % 1000 == 0) {
-            ok = e->state(s, x, &err) == SS_OK;
+            ok = sub_state(s, x, &err) == SS_OK;
             for (int j = 7; j < 13; j++) vmax = fmax(vmax, fabs(x[j]));
         }
     }
-    e->state(s, x, &err);
+    sub_state(s, x, &err);
     double rpy[3];
     ss_quat_to_euler(x + 3, rpy);
     printf("long run: %s, 600 s at 1 ms in %.1f s wall: finite %d, final depth %.3f m, roll %.1f deg, pitch %.1f deg, max |nu| %.3f\n",
            e->name, now_s() - t0, ok, x[2], rpy[0] / DEG, rpy[1] / DEG, vmax);
     SS_CHECK("10-minute run stays finite", ok && isfinite(x[2]));
     SS_CHECK("10-minute run stays bounded", vmax < 5.0);
-    e->destroy(s);
+    sub_destroy(s);
     ss_model_destroy(m);
+}
+
+void motion_run_cases(const MotionEngine *e, const char *only, const MotionCase *own, int n_own)
+{
+    if (!strcmp(only, "long")) {
+        motion_test_long(e);
+        return;
+    }
+    static const struct {
+        const char *name;
+        void (*run)(const MotionEngine *e);
+    } shared[] = {{"agreement", motion_test_agreement}, {"frames", motion_test_frames},
+                  {"tumbling", motion_test_tumbling}, {"addedmass", motion_test_added_mass}};
+    for (size_t i = 0; i < sizeof shared / sizeof shared[0]; i++)
+        if (!*only || !strcmp(only, shared[i].name)) shared[i].run(e);
+    for (int i = 0; i < n_own; i++)
+        if (!*only || !strcmp(only, own[i].name)) own[i].run();
 }
 
 void motion_test_two_subs(const char *name, const ssModel *m, MotionWorldRun run)

@@ -11,6 +11,14 @@
 #include "subsim/adapter_core.h"
 #include "subsim/sim.h"
 
+/* The harness's checks count in the engine test's totals (ss_test_finish): ss_test.h's counters
+ * shared by the program, defined in engine_motion.c. */
+#ifdef SS_TEST_H
+#error "include engine_motion.h before ss_test.h: the check counters are shared"
+#endif
+#define SS_TEST_SHARED_COUNTERS
+#include "ss_test.h"
+
 typedef struct MotionOpts {
     ssWorldFrame frame;  /* the engine world's up axis and sea level */
     int predicted;       /* the model-predicted acceleration for the residual (free flight) */
@@ -30,24 +38,65 @@ typedef struct MotionStats {
 
 typedef struct MotionEngine {
     const char *name; /* "ODE", "Bullet" */
-    /* a user's world (gravity on: it must not act on the hull) with one sub of m in it */
-    void *(*create)(const ssModel *m, const MotionOpts *o, ssError *err);
-    void (*destroy)(void *h);
+    /* a user's world (gravity on: it must not act on the hull; the up axis of f where the
+     * engine lets the user choose it) */
+    void *(*world_create)(const ssWorldFrame *f);
+    void (*world_destroy)(void *w);
+    /* one sub of m in w: the engine's default definition with frame f and adapter settings a */
+    void *(*sub_create)(void *w, const ssModel *m, const ssWorldFrame *f, const ssAdapterSettings *a, ssError *err);
+    void (*sub_destroy)(void *s);
     /* one frame of dt as n equal (sub)steps */
-    ssStatus (*frame)(void *h, double dt, int n, ssError *err);
-    ssStatus (*state)(void *h, double x[SS_MAX_STATE], ssError *err);
-    void (*stats)(void *h, MotionStats *out);
+    ssStatus (*frame)(void *w, void *s, double dt, int n, ssError *err);
+    /* the sub's mass push (ss_ode_sub_set_mass, ss_bullet_sub_set_mass) */
+    ssStatus (*set_mass)(void *s, const ssMassProps *mp, const double ma[6][6], ssError *err);
+    /* the load path at the sub's state and clock now (ss_ode_sub_loads, ss_bullet_sub_loads) */
+    ssStatus (*loads)(void *s, ssLoads *L, ssError *err);
+    /* the sub's adapter core (ss_ode_sub_core, ss_bullet_sub_core): state and counters from it */
+    const ssAdapterCore *(*core)(const void *s);
+    int has_axes; /* 1: a principal frame (Bullet); 0: the engine takes the full tensor (ODE) */
+    /* the engine's own checks for an added-mass model of A/m = ratio (schemes it refuses); NULL: none */
+    void (*added_mass_extra)(const ssModel *m, double ratio);
 } MotionEngine;
 
 MotionOpts motion_default_opts(void);
-/* MotionStats from an adapter's counters (ssOdeStats = ssBulletStats = ssAdapterStats) and what
- * it last applied; has_axes 0: the engine takes the full tensor (no principal frame: NAN). */
-void motion_stats_of(const ssAdapterStats *st, const ssAddedMassSplit *split, const ssMassProps *mass, int has_axes,
-                     MotionStats *o);
 /* The large mass push both engine tests apply: the mass x 0.6, the COM moved 12 cm, a rotated
  * tensor with products of inertia, the added mass's diagonal x 1.3 (from the current mass
  * properties cur and loads L). */
 void motion_large_push(const ssMassProps *cur, const ssLoads *L, ssMassProps *mp, double ma[6][6]);
+/* A lively state for the mass-push checks: x's velocities and attitude replaced (turning,
+ * pitching, rolling, sideslip; roll 10, pitch -15, yaw 30 deg) */
+void motion_lively_state(double x[SS_MAX_STATE]);
+/* The hull points the push checks follow, fixed in the hull (engine hull axes from O: x fwd,
+ * y port, z up): nose, tail, sail top, keel; their world positions and velocities */
+#define MOTION_HULL_POINTS 4
+extern const double motion_hull_points[MOTION_HULL_POINTS][3];
+typedef struct MotionPoints {
+    double pos[MOTION_HULL_POINTS][3], vel[MOTION_HULL_POINTS][3];
+} MotionPoints;
+/* *dpos, *dvel raised to the largest position / velocity change between a and b */
+void motion_points_diff(const MotionPoints *a, const MotionPoints *b, double *dpos, double *dvel);
+/* What must not move across a mass push, as the engine's test measures it: snap(sub, buf) takes
+ * a snapshot (hull geometry, hull-point velocities) into a or b, diff gives the largest changes
+ * of position (m) and velocity (m/s) between two; the push is e->set_mass. */
+typedef struct MotionProbe {
+    const MotionEngine *e;
+    void *sub;
+    void (*snap)(const void *sub, void *buf);
+    void (*diff)(const void *a, const void *b, double *dpos, double *dvel);
+    void *a, *b;
+} MotionProbe;
+/* One push of (mp, ma) between two snapshots: its status, the changes in *dpos, *dvel */
+ssStatus motion_probe_push(const MotionProbe *p, const ssMassProps *mp, const double ma[6][6], double *dpos,
+                           double *dvel, ssError *err);
+/* The checks after a run of pushes (what: "presteps", "pushes"): the blow moved the COM by up to
+ * com_shift_max (m) per push, the hull by worst_pos (m) and its points' velocities by worst_vel */
+void motion_push_run_checks(const char *what, double com_shift_max, double worst_pos, double worst_vel);
+/* motion_large_push from the mass properties in the body (the core's) and the loads now, pushed
+ * and checked: the hull must not move (position 1e-9 m, velocity vel_tol m/s); the push in mp, ma */
+void motion_push_large(const MotionProbe *p, double vel_tol, ssMassProps *mp, double ma[6][6]);
+/* Two invalid pushes from mp (a non-positive-definite tensor, a NaN mass naming boat.mass):
+ * rejected; the first one's error in *first; returns the largest change across both */
+double motion_push_invalid(const MotionProbe *p, const ssMassProps *mp, const double ma[6][6], ssError *first);
 /* The bars of the mass-push checks, the same for every engine: hull geometry (m) and hull-point
  * velocity (m/s) across a push. */
 #define MOTION_PUSH_POS_TOL 1e-9
@@ -77,9 +126,17 @@ MotionRun motion_run(const MotionEngine *e, const ssModel *m, int sub, const Mot
 void motion_test_agreement(const MotionEngine *e);     /* + rho, predicted, pressure blow */
 void motion_test_frames(const MotionEngine *e);        /* z-up = y-up (sea at 2) = z-down */
 void motion_test_tumbling(const MotionEngine *e);
-/* extra(m, ratio): the engine's own checks for that added-mass model (schemes it refuses) */
-void motion_test_added_mass(const MotionEngine *e, void (*extra)(const ssModel *m, double ratio));
+void motion_test_added_mass(const MotionEngine *e);  /* + e->added_mass_extra */
 void motion_test_long(const MotionEngine *e);
+
+/* An engine test's main: only "long": motion_test_long; else the shared tests (agreement,
+ * frames, tumbling, addedmass) and then the engine's own cases, each when only is empty or its
+ * name */
+typedef struct MotionCase {
+    const char *name;
+    void (*run)(void);
+} MotionCase;
+void motion_run_cases(const MotionEngine *e, const char *only, const MotionCase *own, int n_own);
 
 /* The two-subs scene test, the same for every engine: run(m, n, north, traj) runs n subs
  * (offsets north in m) in ONE world for MOTION_SCENE_STEPS steps of 1 ms into traj[s][i][0..12];

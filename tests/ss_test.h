@@ -8,8 +8,14 @@
 #include <stdlib.h>
 #include <string.h>
 
+#ifdef SS_TEST_SHARED_COUNTERS
+/* one pair of counters for the whole program, defined once (tests/engine_motion.c): the checks of
+ * a harness in another file count in the suite's totals */
+extern int ss_test_failures, ss_test_checks;
+#else
 static int ss_test_failures = 0;
 static int ss_test_checks = 0;
+#endif
 
 /* |actual - expected| <= tol, and both finite. */
 #define SS_CHECK_NEAR(what, expected, actual, tol)                                            \

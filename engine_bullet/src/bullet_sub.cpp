@@ -407,6 +407,8 @@ extern "C" void ss_bullet_sub_stats(const ssBulletSub *s, ssBulletStats *o)
     ss_adapter_core_stats(&s->core, o);
 }
 
+extern "C" const ssAdapterCore *ss_bullet_sub_core(const ssBulletSub *s) { return s ? &s->core : nullptr; }
+
 extern "C" void ss_bullet_sub_contacts(const ssBulletSub *s, ssBulletContacts *o)
 {
     std::memset(o, 0, sizeof *o);

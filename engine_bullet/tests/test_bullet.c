@@ -55,62 +55,40 @@ static ssBulletSub *sub_or_die(ssBulletWorld *w, const ssModel *m, const ssBulle
     return s;
 }
 
-/* ---- the Bullet MotionEngine: a user's world (gravity on, the helper's) with one sub ---------- */
+/* ---- the Bullet MotionEngine: a user's world (gravity on, the helper's, z up) with one sub ---- */
 
-typedef struct BtHandle {
-    ssBulletWorld *w;
-    ssBulletSub *sub;
-} BtHandle;
+static void *bt_world_create(const ssWorldFrame *f)
+{
+    (void)f; /* the helper's world: gravity along -z whatever the sub's frame */
+    return world_create();
+}
 
-static void *bt_create(const ssModel *m, const MotionOpts *o, ssError *err)
+static void bt_world_destroy(void *w) { ss_bullet_world_destroy(w); }
+
+static void *bt_sub_create(void *w, const ssModel *m, const ssWorldFrame *f, const ssAdapterSettings *a, ssError *err)
 {
     ssBulletDef def = ss_default_bullet_def();
-    def.frame = o->frame;
-    if (o->predicted) def.adapter.accel = SS_BULLET_ACCEL_PREDICTED;
-    if (o->no_shape) def.adapter.hull_shape = SS_BULLET_HULL_NONE;
-    BtHandle *h = calloc(1, sizeof *h);
-    if (!h) return NULL;
-    h->w = world_create();
-    h->sub = ss_bullet_sub_create(ss_bullet_world_handle(h->w), m, &def, err);
-    if (!h->sub) {
-        ss_bullet_world_destroy(h->w);
-        free(h);
-        return NULL;
-    }
-    return h;
+    def.frame = *f;
+    def.adapter = *a;
+    return ss_bullet_sub_create(ss_bullet_world_handle(w), m, &def, err);
 }
 
-static void bt_destroy(void *p)
+static void bt_sub_destroy(void *s) { ss_bullet_sub_destroy(s); }
+
+static ssStatus bt_frame(void *w, void *s, double dt, int n, ssError *err)
 {
-    BtHandle *h = p;
-    ss_bullet_sub_destroy(h->sub);
-    ss_bullet_world_destroy(h->w);
-    free(h);
+    frame(w, dt, n);
+    return ss_bullet_sub_error(s, err);
 }
 
-static ssStatus bt_frame(void *p, double dt, int n, ssError *err)
-{
-    BtHandle *h = p;
-    frame(h->w, dt, n);
-    return ss_bullet_sub_error(h->sub, err);
-}
+static ssStatus bt_set_mass(void *s, const ssMassProps *mp, const double ma[6][6], ssError *e) { return ss_bullet_sub_set_mass(s, mp, ma, e); }
 
-static ssStatus bt_state(void *p, double x[SS_MAX_STATE], ssError *err)
-{
-    return ss_bullet_sub_state(((BtHandle *)p)->sub, x, err);
-}
+static ssStatus bt_loads(void *s, ssLoads *L, ssError *err) { return ss_bullet_sub_loads(s, L, err); }
 
-static void bt_stats(void *p, MotionStats *o)
-{
-    BtHandle *h = p;
-    ssBulletStats st;
-    ssBulletApplied ap;
-    ss_bullet_sub_stats(h->sub, &st);
-    ss_bullet_sub_applied(h->sub, &ap);
-    motion_stats_of(&st, &ap.split, &ap.mass, 1, o);
-}
+static const ssAdapterCore *bt_core(const void *s) { return ss_bullet_sub_core(s); }
 
-static const MotionEngine BULLET_ENGINE = {"Bullet", bt_create, bt_destroy, bt_frame, bt_state, bt_stats};
+static void added_mass_schemes(const ssModel *m, double ratio); /* below */
+static const MotionEngine BULLET_ENGINE = {"Bullet", bt_world_create, bt_world_destroy, bt_sub_create, bt_sub_destroy, bt_frame, bt_set_mass, bt_loads, bt_core, 1, added_mass_schemes};
 
 /* the classic explicit scheme is refused by the start-up check */
 static void added_mass_schemes(const ssModel *m, double ratio)
@@ -188,25 +166,17 @@ static void test_substeps(void)
 
 /* ---- (c) geometry continuity across mass pushes --------------------------------------------- */
 
-typedef struct Snap {
-    double pos[4][3], vel[4][3];
-} Snap;
-
-static void snap(const ssBulletSub *s, Snap *o)
+/* a MotionProbe's snap and diff: the hull points */
+static void snap(const void *sub, void *out)
 {
-    /* hull points (engine hull axes from O: x fwd, y port, z up): nose, tail, sail top, keel */
-    const double loc[4][3] = {{1.755, 0, 0}, {-1.755, 0, 0}, {0.6, 0, 0.57}, {0.0, 0.1, -0.24}};
-    for (int k = 0; k < 4; k++) ss_bullet_sub_hull_point(s, loc[k], o->pos[k], o->vel[k]);
+    MotionPoints *o = out;
+    for (int k = 0; k < MOTION_HULL_POINTS; k++) ss_bullet_sub_hull_point(sub, motion_hull_points[k], o->pos[k], o->vel[k]);
 }
 
-static void snap_diff(const Snap *a, const Snap *b, double *dp, double *dv)
+static void snap_diff(const void *a, const void *b, double *dp, double *dv)
 {
     *dp = *dv = 0;
-    for (int k = 0; k < 4; k++)
-        for (int i = 0; i < 3; i++) {
-            *dp = fmax(*dp, fabs(a->pos[k][i] - b->pos[k][i]));
-            *dv = fmax(*dv, fabs(a->vel[k][i] - b->vel[k][i]));
-        }
+    motion_points_diff(a, b, dp, dv);
 }
 
 static void test_mass_push(void)
@@ -219,11 +189,7 @@ static void test_mass_push(void)
     ssError err = {0};
     double x[SS_MAX_STATE];
     ss_bullet_sub_state(s, x, &err);
-    const double nu[6] = {1.0, 0.2, -0.3, 0.3, -0.2, 0.4};
-    for (int i = 0; i < 6; i++) x[7 + i] = nu[i];
-    double q[4];
-    ss_quat_from_euler((const double[3]){10 * DEG, -15 * DEG, 30 * DEG}, q);
-    for (int i = 0; i < 4; i++) x[3 + i] = q[i];
+    motion_lively_state(x);
     SS_CHECK_EQ_INT("set_state", SS_OK, ss_bullet_sub_set_state(s, x, &err));
     double x2[SS_MAX_STATE], dx = 0;
     ss_bullet_sub_state(s, x2, &err);
@@ -231,19 +197,17 @@ static void test_mass_push(void)
     SS_CHECK_NEAR("state round trip (set_state -> state)", 0.0, dx, 1e-12);
     /* 2 s of the blow; before each step push what the substep will push (same path), observe */
     double worst_pos = 0, worst_vel = 0;
-    Snap a, b;
+    MotionPoints a, b;
+    const MotionProbe probe = {&BULLET_ENGINE, s, snap, snap_diff, &a, &b};
     for (int k = 0; k < 2000; k++) {
         ssLoads L;
         ss_bullet_sub_loads(s, &L, &err);
-        snap(s, &a);
-        if (ss_bullet_sub_set_mass(s, &L.mass, SS_CONST_M6(L.ma), &err) != SS_OK) {
+        double dp, dv;
+        if (motion_probe_push(&probe, &L.mass, SS_CONST_M6(L.ma), &dp, &dv, &err) != SS_OK) {
             fprintf(stderr, "push: %s\n", err.message);
             ss_test_failures++;
             break;
         }
-        snap(s, &b);
-        double dp, dv;
-        snap_diff(&a, &b, &dp, &dv);
         worst_pos = fmax(worst_pos, dp);
         worst_vel = fmax(worst_vel, dv);
         frame(w, 1e-3, 1);
@@ -252,26 +216,13 @@ static void test_mass_push(void)
     ss_bullet_sub_stats(s, &st);
     printf("mass push (blow, 2000 pushes, lively motion): largest COM move %.3g mm, principal-frame turn %.3g mrad per push; "
            "hull moved %.2g m, hull-point velocity jump %.2g m/s\n", 1e3 * st.com_shift_max, 1e3 * st.axes_turn_max, worst_pos, worst_vel);
-    SS_CHECK("the blow moves the COM", st.com_shift_max > 1e-6);
-    SS_CHECK_NEAR("hull geometry across pushes (m)", 0.0, worst_pos, MOTION_PUSH_POS_TOL);
-    SS_CHECK_NEAR("hull-point velocities across pushes (m/s)", 0.0, worst_vel, MOTION_PUSH_VEL_TOL);
+    motion_push_run_checks("pushes", st.com_shift_max, worst_pos, worst_vel);
 
     /* a large push: mass x0.6, COM 12 cm away, a rotated tensor with products */
-    ssBulletApplied ap;
-    ss_bullet_sub_applied(s, &ap);
-    ssLoads L;
-    ss_bullet_sub_loads(s, &L, &err);
     ssMassProps mp;
     double ma[6][6];
-    motion_large_push(&ap.mass, &L, &mp, ma);
-    snap(s, &a);
-    SS_CHECK_EQ_INT("large push", SS_OK, ss_bullet_sub_set_mass(s, &mp, SS_CONST_M6(ma), &err));
-    snap(s, &b);
-    double dp, dv;
-    snap_diff(&a, &b, &dp, &dv);
-    printf("mass push (large: mass x0.6, COM moved 12 cm, rotated tensor): hull moved %.2g m, velocity jump %.2g m/s\n", dp, dv);
-    SS_CHECK_NEAR("large push: hull geometry (m)", 0.0, dp, 1e-9);
-    SS_CHECK_NEAR("large push: hull-point velocities (m/s)", 0.0, dv, 1e-9);
+    motion_push_large(&probe, 1e-9, &mp, ma);
+    ssBulletApplied ap;
     /* Bullet's world tensor = R_WH (engine tensor with products) R_WH^T */
     ss_bullet_sub_applied(s, &ap);
     double pos[3], R[3][3], Iw[3][3], dI = 0, off = 0;
@@ -293,16 +244,7 @@ static void test_mass_push(void)
     SS_CHECK("gyroscopic flag kept, world gravity disabled", (ap.flags & 8) && (ap.flags & 1));
     SS_CHECK_EQ_INT("deactivation disabled", 4, ap.activation_state);
     /* invalid pushes: rejected, nothing changes */
-    ssMassProps bad = mp;
-    bad.inertia[0][1] = bad.inertia[1][0] = 200.0;
-    snap(s, &a);
-    SS_CHECK_EQ_INT("non-positive-definite tensor rejected", SS_ERR_INVALID, ss_bullet_sub_set_mass(s, &bad, SS_CONST_M6(ma), &err));
-    bad = mp;
-    bad.mass = NAN;
-    SS_CHECK_EQ_INT("NaN mass rejected", SS_ERR_INVALID, ss_bullet_sub_set_mass(s, &bad, SS_CONST_M6(ma), &err));
-    snap(s, &b);
-    snap_diff(&a, &b, &dp, &dv);
-    SS_CHECK_NEAR("rejected pushes leave the body alone", 0.0, dp + dv, 0.0);
+    SS_CHECK_NEAR("rejected pushes leave the body alone", 0.0, motion_push_invalid(&probe, &mp, SS_CONST_M6(ma), &err), 0.0);
     double xb[SS_MAX_STATE];
     ss_bullet_sub_state(s, xb, &err);
     xb[3] = xb[4] = xb[5] = xb[6] = 0.0;
@@ -515,19 +457,9 @@ static void test_runner_substeps(void)
 
 int main(int argc, char **argv)
 {
-    const char *only = argc > 1 ? argv[1] : "";
-    if (!strcmp(only, "long")) {
-        motion_test_long(&BULLET_ENGINE);
-        return ss_test_finish("bullet");
-    }
-    if (!*only || !strcmp(only, "frames")) motion_test_frames(&BULLET_ENGINE);
-    if (!*only || !strcmp(only, "agreement")) motion_test_agreement(&BULLET_ENGINE);
-    if (!*only || !strcmp(only, "substeps")) test_substeps();
-    if (!*only || !strcmp(only, "push")) test_mass_push();
-    if (!*only || !strcmp(only, "tumbling")) motion_test_tumbling(&BULLET_ENGINE);
-    if (!*only || !strcmp(only, "addedmass")) motion_test_added_mass(&BULLET_ENGINE, added_mass_schemes);
-    if (!*only || !strcmp(only, "seabed")) test_seabed_liftoff();
-    if (!*only || !strcmp(only, "dispatch")) test_dispatch_and_runner();
-    if (!*only || !strcmp(only, "substeps")) test_runner_substeps();
+    static const MotionCase own[] = {{"substeps", test_substeps},  {"push", test_mass_push},
+                                     {"seabed", test_seabed_liftoff}, {"dispatch", test_dispatch_and_runner},
+                                     {"substeps", test_runner_substeps}};
+    motion_run_cases(&BULLET_ENGINE, argc > 1 ? argv[1] : "", own, (int)(sizeof own / sizeof own[0]));
     return ss_test_finish("bullet");
 }

@@ -503,6 +503,8 @@ void ss_ode_sub_stats(const ssOdeSub *s, ssOdeStats *o)
     ss_adapter_core_stats(&s->core, o);
 }
 
+const ssAdapterCore *ss_ode_sub_core(const ssOdeSub *s) { return s ? &s->core : NULL; }
+
 double ss_ode_sub_spectral_radius(const ssOdeSub *s)
 {
     return s ? ss_added_mass_spectral_radius(&s->core.em->split) : (double)NAN;

@@ -45,74 +45,63 @@ static void world_destroy(World *w)
 
 /* ---- the ODE MotionEngine: a user's world (gravity on) with one sub ------------------------ */
 
-typedef struct OdeHandle {
-    World w;
-    ssOdeSub *sub;
-} OdeHandle;
+static void *ode_world_create(const ssWorldFrame *f)
+{
+    World *w = malloc(sizeof *w);
+    if (!w) {
+        fprintf(stderr, "out of memory\n");
+        exit(1);
+    }
+    *w = world_create(f);
+    return w;
+}
 
-static void *ode_create(const ssModel *m, const MotionOpts *o, ssError *err)
+static void ode_world_destroy(void *w)
+{
+    world_destroy(w);
+    free(w);
+}
+
+static void *ode_sub_create(void *w, const ssModel *m, const ssWorldFrame *f, const ssAdapterSettings *a, ssError *err)
 {
     ssOdeDef def = ss_default_ode_def();
-    def.frame = o->frame;
-    if (o->predicted) def.adapter.accel = SS_ODE_ACCEL_PREDICTED;
-    if (o->no_shape) def.adapter.hull_shape = SS_ODE_HULL_NONE;
-    OdeHandle *h = calloc(1, sizeof *h);
-    if (!h) return NULL;
-    h->w = world_create(&def.frame);
-    h->sub = ss_ode_sub_create(h->w.world, h->w.space, m, &def, err);
-    if (!h->sub) {
-        world_destroy(&h->w);
-        free(h);
-        return NULL;
-    }
-    return h;
+    def.frame = *f;
+    def.adapter = *a;
+    return ss_ode_sub_create(((World *)w)->world, ((World *)w)->space, m, &def, err);
 }
 
-static void ode_destroy(void *p)
-{
-    OdeHandle *h = p;
-    ss_ode_sub_destroy(h->sub);
-    world_destroy(&h->w);
-    free(h);
-}
+static void ode_sub_destroy(void *s) { ss_ode_sub_destroy(s); }
 
-static ssStatus ode_frame(void *p, double dt, int n, ssError *err)
+static ssStatus ode_frame(void *w, void *s, double dt, int n, ssError *err)
 {
-    OdeHandle *h = p;
     for (int j = 0; j < n; j++) {
-        ssStatus st = ss_ode_sub_prestep(h->sub, dt / n, err);
+        ssStatus st = ss_ode_sub_prestep(s, dt / n, err);
         if (st != SS_OK) return st;
-        dWorldStep(h->w.world, dt / n);
+        dWorldStep(((World *)w)->world, dt / n);
     }
     return SS_OK;
 }
 
-static ssStatus ode_state(void *p, double x[SS_MAX_STATE], ssError *err)
-{
-    return ss_ode_sub_state(((OdeHandle *)p)->sub, x, err);
-}
+static ssStatus ode_set_mass(void *s, const ssMassProps *mp, const double ma[6][6], ssError *e) { return ss_ode_sub_set_mass(s, mp, ma, e); }
 
-static void ode_stats(void *p, MotionStats *o)
-{
-    OdeHandle *h = p;
-    ssOdeStats st;
-    ssOdeApplied ap;
-    ss_ode_sub_stats(h->sub, &st);
-    ss_ode_sub_applied(h->sub, &ap);
-    motion_stats_of(&st, &ap.split, &ap.mass, 0, o);
-}
+static ssStatus ode_loads(void *s, ssLoads *L, ssError *err) { return ss_ode_sub_loads(s, L, err); }
 
-static const MotionEngine ODE_ENGINE = {"ODE", ode_create, ode_destroy, ode_frame, ode_state, ode_stats};
+static const ssAdapterCore *ode_core(const void *s) { return ss_ode_sub_core(s); }
+
+static void added_mass_schemes(const ssModel *m, double ratio); /* below */
+static const MotionEngine ODE_ENGINE = {"ODE", ode_world_create, ode_world_destroy, ode_sub_create, ode_sub_destroy, ode_frame, ode_set_mass, ode_loads, ode_core, 0, added_mass_schemes};
 
 /* ---- (b) mass-property pushes ---------------------------------------------------------------- */
 
 typedef struct Snapshot {
     double gpos[SS_ODE_MAX_GEOMS][3], grot[SS_ODE_MAX_GEOMS][9];
-    double pts[4][3], vel[4][3];
+    MotionPoints pts; /* the hull points */
 } Snapshot;
 
-static void snapshot(const ssOdeSub *s, Snapshot *o)
+static void snapshot(const void *sub, void *out) /* a MotionProbe's snap */
 {
+    const ssOdeSub *s = sub;
+    Snapshot *o = out;
     dBodyID b = ss_ode_sub_body(s);
     for (int g = 0; g < ss_ode_sub_geom_count(s); g++) {
         dGeomID gi = ss_ode_sub_geom(s, g);
@@ -125,28 +114,27 @@ static void snapshot(const ssOdeSub *s, Snapshot *o)
     /* hull points fixed in the hull: the geom-0 frame is O; nose, tail, sail-top-ish, keel */
     dGeomID h = ss_ode_sub_geom(s, 0);
     const dReal *p = dGeomGetPosition(h), *R = dGeomGetRotation(h);
-    const double loc[4][3] = {{1.755, 0, 0}, {-1.755, 0, 0}, {0.6, 0, 0.57}, {0.0, 0.1, -0.24}};
-    for (int k = 0; k < 4; k++) {
-        for (int i = 0; i < 3; i++) o->pts[k][i] = p[i] + R[4 * i] * loc[k][0] + R[4 * i + 1] * loc[k][1] + R[4 * i + 2] * loc[k][2];
+    for (int k = 0; k < MOTION_HULL_POINTS; k++) {
+        const double *loc = motion_hull_points[k];
+        double *pk = o->pts.pos[k];
+        for (int i = 0; i < 3; i++) pk[i] = p[i] + R[4 * i] * loc[0] + R[4 * i + 1] * loc[1] + R[4 * i + 2] * loc[2];
         dVector3 v;
-        dBodyGetPointVel(b, o->pts[k][0], o->pts[k][1], o->pts[k][2], v);
-        for (int i = 0; i < 3; i++) o->vel[k][i] = v[i];
+        dBodyGetPointVel(b, pk[0], pk[1], pk[2], v);
+        for (int i = 0; i < 3; i++) o->pts.vel[k][i] = v[i];
     }
 }
 
-static void snap_diff(const Snapshot *a, const Snapshot *b, int ng, double *dpos, double *dvel)
+static void snap_diff(const void *pa, const void *pb, double *dpos, double *dvel) /* a MotionProbe's diff */
 {
+    const Snapshot *a = pa, *b = pb;
+    const int ng = 3; /* hull, casing, sail */
     *dpos = *dvel = 0.0;
     for (int g = 0; g < ng; g++)
         for (int i = 0; i < 3; i++) {
             *dpos = fmax(*dpos, fabs(a->gpos[g][i] - b->gpos[g][i]));
             for (int j = 0; j < 3; j++) *dpos = fmax(*dpos, fabs(a->grot[g][3 * i + j] - b->grot[g][3 * i + j]));
         }
-    for (int k = 0; k < 4; k++)
-        for (int i = 0; i < 3; i++) {
-            *dpos = fmax(*dpos, fabs(a->pts[k][i] - b->pts[k][i]));
-            *dvel = fmax(*dvel, fabs(a->vel[k][i] - b->vel[k][i]));
-        }
+    motion_points_diff(&a->pts, &b->pts, dpos, dvel);
 }
 
 static void test_mass_push(void)
@@ -160,14 +148,9 @@ static void test_mass_push(void)
     SS_CHECK("create", s != NULL);
     if (!s) return;
     SS_CHECK_EQ_INT("hull, casing and sail geoms", 3, ss_ode_sub_geom_count(s));
-    /* a lively state: turning, pitching, rolling, sideslip */
     double x[SS_MAX_STATE];
     ss_ode_sub_state(s, x, &err);
-    const double nu[6] = {1.0, 0.2, -0.3, 0.3, -0.2, 0.4};
-    for (int i = 0; i < 6; i++) x[7 + i] = nu[i];
-    double q[4];
-    ss_quat_from_euler((const double[3]){10 * DEG, -15 * DEG, 30 * DEG}, q);
-    for (int i = 0; i < 4; i++) x[3 + i] = q[i];
+    motion_lively_state(x);
     SS_CHECK_EQ_INT("set_state", SS_OK, ss_ode_sub_set_state(s, x, &err));
     /* run 2 s of the blow: the model changes mass, tensor and COM every step */
     double worst_pos = 0, worst_vel = 0;
@@ -181,7 +164,7 @@ static void test_mass_push(void)
         }
         snapshot(s, &b);
         double dp, dv;
-        snap_diff(&a, &b, 3, &dp, &dv);
+        snap_diff(&a, &b, &dp, &dv);
         worst_pos = fmax(worst_pos, dp);
         worst_vel = fmax(worst_vel, dv);
         dWorldStep(w.world, 1e-3);
@@ -190,26 +173,14 @@ static void test_mass_push(void)
     ss_ode_sub_stats(s, &st);
     printf("mass push (blow, 2000 presteps): largest COM move %.3g mm/step; hull moved %.2g m, hull-point velocity jump %.2g m/s\n",
            1e3 * st.com_shift_max, worst_pos, worst_vel);
-    SS_CHECK("the blow moves the COM", st.com_shift_max > 1e-6);
-    SS_CHECK_NEAR("hull geometry across presteps (m)", 0.0, worst_pos, MOTION_PUSH_POS_TOL);
-    SS_CHECK_NEAR("hull-point velocities across presteps (m/s)", 0.0, worst_vel, MOTION_PUSH_VEL_TOL);
+    motion_push_run_checks("presteps", st.com_shift_max, worst_pos, worst_vel);
 
     /* one large push: mass x 0.6, COM 12 cm away, a rotated tensor with products, new M_A */
-    ssOdeApplied ap;
-    ss_ode_sub_applied(s, &ap);
-    ssLoads L;
-    ss_ode_sub_loads(s, &L, &err);
+    const MotionProbe probe = {&ODE_ENGINE, s, snapshot, snap_diff, &a, &b};
     ssMassProps mp;
     double ma[6][6];
-    motion_large_push(&ap.mass, &L, &mp, ma);
-    snapshot(s, &a);
-    SS_CHECK_EQ_INT("large push", SS_OK, ss_ode_sub_set_mass(s, &mp, SS_CONST_M6(ma), &err));
-    snapshot(s, &b);
-    double dp, dv;
-    snap_diff(&a, &b, 3, &dp, &dv);
-    printf("mass push (large: mass x0.6, COM moved 12 cm, rotated tensor): hull moved %.2g m, velocity jump %.2g m/s\n", dp, dv);
-    SS_CHECK_NEAR("large push: hull geometry (m)", 0.0, dp, 1e-9);
-    SS_CHECK_NEAR("large push: hull-point velocities (m/s)", 0.0, dv, 1e-12);
+    motion_push_large(&probe, 1e-12, &mp, ma);
+    ssOdeApplied ap;
     /* ODE holds the engine mass and the full tensor (products) about the body origin */
     dMass dm;
     dBodyGetMass(ss_ode_sub_body(s), &dm);
@@ -227,28 +198,17 @@ static void test_mass_push(void)
     SS_CHECK_NEAR("ODE COM at the body origin", 0.0, fabs(dm.c[0]) + fabs(dm.c[1]) + fabs(dm.c[2]), 0.0);
 
     /* invalid pushes: caught, nothing changed, no abort */
-    ssMassProps bad = mp;
-    bad.inertia[0][1] = bad.inertia[1][0] = 200.0;
-    snapshot(s, &a);
-    ssStatus rc = ss_ode_sub_set_mass(s, &bad, SS_CONST_M6(ma), &err);
-    SS_CHECK_EQ_INT("non-positive-definite tensor rejected", SS_ERR_INVALID, rc);
+    const double moved = motion_push_invalid(&probe, &mp, SS_CONST_M6(ma), &err);
     printf("invalid push: %s: %s\n", err.field, err.message);
-    bad = mp;
-    bad.mass = NAN;
-    SS_CHECK_EQ_INT("NaN mass rejected", SS_ERR_INVALID, ss_ode_sub_set_mass(s, &bad, SS_CONST_M6(ma), &err));
-    SS_CHECK("names boat.mass", strcmp(err.field, "boat.mass") == 0);
-    snapshot(s, &b);
-    snap_diff(&a, &b, 3, &dp, &dv);
     dMass dm2;
     dBodyGetMass(ss_ode_sub_body(s), &dm2);
-    SS_CHECK_NEAR("rejected pushes leave the body alone", 0.0, dp + dv + fabs(dm2.mass - dm.mass), 0.0);
+    SS_CHECK_NEAR("rejected pushes leave the body alone", 0.0, moved + fabs(dm2.mass - dm.mass), 0.0);
     /* non-finite body state: caught in the prestep */
     dBodyID body = ss_ode_sub_body(s);
     const dReal *v = dBodyGetLinearVel(body);
     double v0[3] = {v[0], v[1], v[2]};
     dBodySetLinearVel(body, NAN, 0, 0);
-    rc = ss_ode_sub_prestep(s, 1e-3, &err);
-    SS_CHECK_EQ_INT("NaN velocity caught", SS_ERR_NUMERIC, rc);
+    SS_CHECK_EQ_INT("NaN velocity caught", SS_ERR_NUMERIC, ss_ode_sub_prestep(s, 1e-3, &err));
     printf("invalid state: %s: %s\n", err.field, err.message);
     dBodySetLinearVel(body, v0[0], v0[1], v0[2]);
     SS_CHECK_EQ_INT("bad dt", SS_ERR_INVALID, ss_ode_sub_prestep(s, -1.0, &err));
@@ -442,19 +402,9 @@ static void test_runner(void)
 
 int main(int argc, char **argv)
 {
-    const char *only = argc > 1 ? argv[1] : "";
+    static const MotionCase own[] = {{"push", test_mass_push}, {"geometry", test_geometry}, {"runner", test_runner}};
     dInitODE2(0);
-    if (!strcmp(only, "long")) {
-        motion_test_long(&ODE_ENGINE);
-    } else {
-        if (!*only || !strcmp(only, "agreement")) motion_test_agreement(&ODE_ENGINE);
-        if (!*only || !strcmp(only, "frames")) motion_test_frames(&ODE_ENGINE);
-        if (!*only || !strcmp(only, "push")) test_mass_push();
-        if (!*only || !strcmp(only, "geometry")) test_geometry();
-        if (!*only || !strcmp(only, "tumbling")) motion_test_tumbling(&ODE_ENGINE);
-        if (!*only || !strcmp(only, "addedmass")) motion_test_added_mass(&ODE_ENGINE, added_mass_schemes);
-        if (!*only || !strcmp(only, "runner")) test_runner();
-    }
+    motion_run_cases(&ODE_ENGINE, argc > 1 ? argv[1] : "", own, (int)(sizeof own / sizeof own[0]));
     dCloseODE();
     return ss_test_finish("ode");
 }

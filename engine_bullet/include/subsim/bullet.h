@@ -218,6 +218,11 @@ void ss_bullet_sub_applied(const ssBulletSub *sub, ssBulletApplied *out);
 typedef ssAdapterStats ssBulletStats;
 /** Copies the sub's counters into out. */
 void ss_bullet_sub_stats(const ssBulletSub *sub, ssBulletStats *out);
+/** The sub's adapter core (subsim/adapter_core.h), read-only: the engine-neutral part every
+ *  adapter shares (clock, settings, frame map, last loads, the engine mass in the body,
+ *  counters), for code written once for every engine (ss_adapter_core_state,
+ *  ss_adapter_core_stats, the fields). NULL for a NULL sub; valid until ss_bullet_sub_destroy. */
+const ssAdapterCore *ss_bullet_sub_core(const ssBulletSub *sub);
 
 /* ---- more world-helper bodies (scenes) ------------------------------------------------------ */
 

@@ -226,6 +226,11 @@ void ss_ode_sub_applied(const ssOdeSub *sub, ssOdeApplied *out);
 typedef ssAdapterStats ssOdeStats;
 /** Copies the sub's counters into out. */
 void ss_ode_sub_stats(const ssOdeSub *sub, ssOdeStats *out);
+/** The sub's adapter core (subsim/adapter_core.h), read-only: the engine-neutral part every
+ *  adapter shares (clock, settings, frame map, last loads, the engine mass in the body,
+ *  counters), for code written once for every engine (ss_adapter_core_state,
+ *  ss_adapter_core_stats, the fields). NULL for a NULL sub; valid until ss_ode_sub_destroy. */
+const ssAdapterCore *ss_ode_sub_core(const ssOdeSub *sub);
 
 /** rho(M_E^-1 M_res) of the split now in the body. */
 double ss_ode_sub_spectral_radius(const ssOdeSub *sub);
