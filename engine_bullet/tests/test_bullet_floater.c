@@ -5,6 +5,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "engine_test.h"
 #include "ss_test.h"
 #include "subsim/bullet.h"
 
@@ -71,21 +72,17 @@ static void test_sphere(void)
     ss_bullet_world_add_static_plane(w, n, -20.0, &ip, NULL);
     SS_CHECK("plane shape unsupported", ss_bullet_floater_def_from_body(ss_bullet_world_body(w, ip), &fd, &e) == SS_ERR_UNSUPPORTED);
     /* a triangle-mesh body: the shape read back through btStridingMeshInterface */
-    static const double V[24] = {-1, -0.5, -0.25, 1, -0.5, -0.25, -1, 0.5, -0.25, 1, 0.5, -0.25,
-                                 -1, -0.5, 0.25,  1, -0.5, 0.25,  -1, 0.5, 0.25,  1, 0.5, 0.25};
-    static const int T[36] = {0, 2, 1, 1, 2, 3,  4, 5, 6, 5, 7, 6,  0, 1, 4, 1, 5, 4,
-                              2, 6, 3, 3, 6, 7,  0, 4, 2, 2, 4, 6,  1, 3, 5, 3, 7, 5};
+    const double *V;
+    const int *T;
+    engine_test_box_mesh(&V, &T);
     const double mp[3] = {10, 0, 0};
     int im = -1;
-    ss_bullet_world_add_static_trimesh(w, V, 8, T, 12, mp, &im, NULL);
+    ss_bullet_world_add_static_trimesh(w, V, ENGINE_TEST_BOX_VERTICES, T, ENGINE_TEST_BOX_TRIANGLES, mp, &im, NULL);
     SS_CHECK("trimesh body", im >= 0);
     ssStatus ms = ss_bullet_floater_def_from_body(ss_bullet_world_body(w, im), &fd, &e);
-    SS_CHECK("trimesh def from body", ms == SS_OK && fd.shape == SS_FLOATER_MESH && fd.n_vertices == 8 && fd.n_triangles == 12);
+    SS_CHECK("trimesh def from body", ms == SS_OK && fd.shape == SS_FLOATER_MESH && fd.n_vertices == ENGINE_TEST_BOX_VERTICES && fd.n_triangles == ENGINE_TEST_BOX_TRIANGLES);
     if (ms == SS_OK) {
-        ssFloater *fm = ss_floater_create(&fd, &e);
-        SS_CHECK("trimesh floater", fm != NULL);
-        if (fm) SS_CHECK_REL("trimesh volume", 1.0, ss_floater_volume(fm), 1e-12, 0);
-        ss_floater_destroy(fm);
+        engine_test_box_mesh_floater(&fd);
         ss_bullet_floater_def_free(&fd);
     }
     fd = ss_default_floater_def();

@@ -5,6 +5,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "engine_test.h"
 #include "ss_test.h"
 #include "subsim/ode_floater.h"
 
@@ -101,21 +102,20 @@ static void test_sphere_and_geoms(void)
     SS_CHECK("capsule def from geom", ss_ode_floater_def_from_geom(c, &fd, &e) == SS_OK &&
                                           fd.shape == SS_FLOATER_CAPSULE && fd.axis == 2 &&
                                           fabs(fd.length - 1.0) < 1e-15 && fabs(fd.position[1] - 0.2) < 1e-15);
-    static const dReal V[24] = {-1, -0.5, -0.25, 1, -0.5, -0.25, -1, 0.5, -0.25, 1, 0.5, -0.25,
-                                -1, -0.5, 0.25,  1, -0.5, 0.25,  -1, 0.5, 0.25,  1, 0.5, 0.25};
-    static const dTriIndex T[36] = {0, 2, 1, 1, 2, 3,  4, 5, 6, 5, 7, 6,  0, 1, 4, 1, 5, 4,
-                                    2, 6, 3, 3, 6, 7,  0, 4, 2, 2, 4, 6,  1, 3, 5, 3, 7, 5};
+    const double *V;
+    const int *Ti;
+    engine_test_box_mesh(&V, &Ti);
+    static dTriIndex T[3 * ENGINE_TEST_BOX_TRIANGLES]; /* ODE keeps pointers to both arrays */
+    for (int i = 0; i < 3 * ENGINE_TEST_BOX_TRIANGLES; i++) T[i] = (dTriIndex)Ti[i];
     dTriMeshDataID td = dGeomTriMeshDataCreate();
-    dGeomTriMeshDataBuildDouble(td, V, 3 * sizeof(dReal), 8, T, 36, 3 * sizeof(dTriIndex));
+    dGeomTriMeshDataBuildDouble(td, V, 3 * sizeof(double), ENGINE_TEST_BOX_VERTICES, T, 3 * ENGINE_TEST_BOX_TRIANGLES,
+                                3 * sizeof(dTriIndex));
     dGeomID tm = dCreateTriMesh(sp, td, NULL, NULL, NULL);
     dGeomSetBody(tm, b);
     ssStatus st = ss_ode_floater_def_from_geom(tm, &fd, &e);
-    SS_CHECK("trimesh def from geom", st == SS_OK && fd.shape == SS_FLOATER_MESH && fd.n_vertices == 8);
+    SS_CHECK("trimesh def from geom", st == SS_OK && fd.shape == SS_FLOATER_MESH && fd.n_vertices == ENGINE_TEST_BOX_VERTICES);
     if (st == SS_OK) {
-        ssFloater *fm = ss_floater_create(&fd, &e);
-        SS_CHECK("trimesh floater", fm != NULL);
-        if (fm) SS_CHECK_REL("trimesh volume", 1.0, ss_floater_volume(fm), 1e-12, 0);
-        ss_floater_destroy(fm);
+        engine_test_box_mesh_floater(&fd);
         ss_ode_floater_def_free(&fd);
     }
     dGeomID pl = dCreatePlane(sp, 0, 0, 1, 0);
