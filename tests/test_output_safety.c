@@ -30,6 +30,7 @@
 #include <unistd.h>
 
 #include "ss_test.h"
+#include "ss_test_proc.h"
 #include "subsim_io/plots.h"
 #include "subsim_io/results.h"
 
@@ -39,44 +40,12 @@ static char tmpdir[400];
 static char outbuf[65536];
 static long fsize_limit = 0; /* RLIMIT_FSIZE for the next child, 0: none */
 
-#define MAXARG 48
-
 /* Runs `subsim ARGS...` (NULL-terminated) in directory dir (NULL: tmpdir); exit code, output in outbuf. */
 static int run_in(const char *dir, const char *const *args)
 {
-    const char *argv[MAXARG + 2];
-    int n = 0;
-    argv[n++] = bin;
-    for (int i = 0; args[i] && n < MAXARG; i++) argv[n++] = args[i];
-    argv[n] = NULL;
     char outp[4200];
     snprintf(outp, sizeof outp, "%s/out.txt", tmpdir);
-    pid_t pid = fork();
-    if (pid == 0) {
-        if (chdir(dir ? dir : tmpdir) != 0) _exit(127);
-        int fd = open(outp, O_WRONLY | O_CREAT | O_TRUNC, 0644);
-        if (fd < 0) _exit(127);
-        dup2(fd, 1);
-        dup2(fd, 2);
-        close(fd);
-        if (fsize_limit > 0) {
-            struct rlimit rl = {(rlim_t)fsize_limit, (rlim_t)fsize_limit};
-            signal(SIGXFSZ, SIG_IGN); /* writes past the limit fail with EFBIG, as on a full disk */
-            setrlimit(RLIMIT_FSIZE, &rl);
-        }
-        execv(bin, (char *const *)argv);
-        _exit(127);
-    }
-    int st = 0;
-    if (pid < 0 || waitpid(pid, &st, 0) < 0) return -1;
-    outbuf[0] = '\0';
-    FILE *f = fopen(outp, "rb");
-    if (f) {
-        size_t k = fread(outbuf, 1, sizeof outbuf - 1, f);
-        outbuf[k] = '\0';
-        fclose(f);
-    }
-    return WIFEXITED(st) ? WEXITSTATUS(st) : 1000 + WTERMSIG(st);
+    return ss_test_run(bin, args, dir ? dir : tmpdir, outp, fsize_limit, outbuf, sizeof outbuf);
 }
 
 static int run(const char *const *args) { return run_in(NULL, args); }
@@ -117,36 +86,13 @@ static int count_named(const char *dir, const char *part)
     return c;
 }
 
-static void write_file(const char *path, const char *text)
-{
-    FILE *f = fopen(path, "w");
-    if (f) {
-        fputs(text, f);
-        fclose(f);
-    }
-}
-
-static char *slurp(const char *path)
-{
-    FILE *f = fopen(path, "rb");
-    if (!f) return NULL;
-    fseek(f, 0, SEEK_END);
-    long n = ftell(f);
-    fseek(f, 0, SEEK_SET);
-    char *b = malloc((size_t)n + 1);
-    size_t k = fread(b, 1, (size_t)n, f);
-    b[k] = '\0';
-    fclose(f);
-    return b;
-}
-
 /* scenarios/NAME.yaml with lines replaced: each (from, to) pair replaces the first line that
  * starts with `from` (to NULL: dropped). Written to tmpdir/OUT. */
 static void scenario_variant(const char *name, const char *out, const char *const *pairs, int npairs)
 {
     char p[4200];
     snprintf(p, sizeof p, "%s/scenarios/%s.yaml", src, name);
-    char *b = slurp(p);
+    char *b = ss_test_slurp(p, NULL);
     if (!b) return;
     char o[4200];
     in_tmp(o, sizeof o, out);
@@ -292,7 +238,7 @@ static void test_refuse_foreign(void)
     in_tmp(proj, sizeof proj, "proj");
     ss_mkdirs(proj);
     in_tmp(note, sizeof note, "proj/notes.txt");
-    write_file(note, "my notes\n");
+    ss_test_write_file(note, "my notes\n");
     const char *a[] = {"run", scen, "--duration", "0.2", "--quiet", "--no-plots", "--out", "proj", NULL};
     SS_CHECK_EQ_INT("foreign directory: refused with exit 2", 2, run(a));
     SS_CHECK("foreign directory: the message says why", strstr(outbuf, "not a subsim results directory") != NULL);
@@ -312,10 +258,10 @@ static void test_refuse_foreign(void)
     SS_CHECK_EQ_INT("--out . / .. /: no partial directory left", 0, count_named(tmpdir, ".partial-"));
     /* a file */
     in_tmp(file, sizeof file, "afile");
-    write_file(file, "data\n");
+    ss_test_write_file(file, "data\n");
     const char *a4[] = {"run", scen, "--duration", "0.2", "--quiet", "--no-plots", "--out", "afile", NULL};
     SS_CHECK_EQ_INT("--out at a file: refused with exit 2", 2, run(a4));
-    char *b = slurp(file);
+    char *b = ss_test_slurp(file, NULL);
     SS_CHECK("--out at a file: unchanged", b && !strcmp(b, "data\n"));
     free(b);
     /* a directory subsim wrote is replaced */
@@ -334,7 +280,7 @@ static void test_refuse_foreign(void)
     in_tmp(note, sizeof note, "proj2/keep.txt");
     in_tmp(file, sizeof file, "proj2");
     ss_mkdirs(file);
-    write_file(note, "keep\n");
+    ss_test_write_file(note, "keep\n");
     const char *c[] = {"compare", scen, "--engines", "ref", "--dt", "0.05", "--duration", "0.5", "--quiet",
                        "--out", "proj2", NULL};
     SS_CHECK_EQ_INT("compare into a foreign directory: refused with exit 2", 2, run(c));
@@ -361,7 +307,7 @@ static void test_stale(void)
     ss_mkdirs(p2);
     ss_mkdirs(p3);
     snprintf(f, sizeof f, "%s/trajectory.csv", p1);
-    write_file(f, "t_s\n");
+    ss_test_write_file(f, "t_s\n");
     const char *a[] = {"run", scen, "--duration", "0.2", "--quiet", "--no-plots", "--out", "S", NULL};
     SS_CHECK_EQ_INT("stale partials: run exit code", 0, run(a));
     SS_CHECK("stale partials: DIR.partial-PID of a dead process removed", !exists(p1));
@@ -401,7 +347,7 @@ static void test_concurrent(void)
     SS_CHECK_EQ_INT("concurrent commits: no partial left", 0, count_named(parent, ".partial-"));
     SS_CHECK_EQ_INT("concurrent commits: no old directory left", 0, count_named(parent, ".old-"));
     snprintf(data, sizeof data, "%s/data.txt", dir);
-    char *b = slurp(data);
+    char *b = ss_test_slurp(data, NULL);
     SS_CHECK("concurrent commits: the directory holds one complete result", b && strstr(b, "complete\n"));
     free(b);
     SS_CHECK("concurrent commits: marked", ss_results_is_marked(dir));
@@ -518,37 +464,10 @@ static void test_disk_full(void)
     umount2(mnt, MNT_DETACH);
 }
 
-static int rm_all(const char *path)
-{
-    DIR *d = opendir(path);
-    if (d) {
-        struct dirent *e;
-        while ((e = readdir(d)) != NULL) {
-            if (!strcmp(e->d_name, ".") || !strcmp(e->d_name, "..")) continue;
-            char p[8200];
-            snprintf(p, sizeof p, "%s/%s", path, e->d_name);
-            struct stat st;
-            if (lstat(p, &st) == 0 && S_ISDIR(st.st_mode)) rm_all(p);
-            else remove(p);
-        }
-        closedir(d);
-    }
-    return remove(path);
-}
-
 int main(int argc, char **argv)
 {
-    if (argc < 3) {
-        fprintf(stderr, "usage: %s SUBSIM_BINARY SOURCE_DIR\n", argv[0]);
-        return 2;
-    }
-    bin = argv[1];
-    snprintf(src, sizeof src, "%s", argv[2]);
-    snprintf(tmpdir, sizeof tmpdir, "%s/subsim_output_safety_XXXXXX", getenv("TMPDIR") ? getenv("TMPDIR") : "/tmp");
-    if (!mkdtemp(tmpdir)) {
-        perror("mkdtemp");
-        return 1;
-    }
+    const int setup = ss_test_cli_setup(argc, argv, &bin, src, sizeof src, tmpdir, sizeof tmpdir, "subsim_output_safety");
+    if (setup) return setup;
     test_out_payloads();
     test_scenario_payloads();
     test_name_escape();
@@ -557,8 +476,5 @@ int main(int argc, char **argv)
     test_concurrent();
     test_long_path();
     test_disk_full();
-    int rc = ss_test_finish("output_safety");
-    if (rc == 0) rm_all(tmpdir);
-    else fprintf(stderr, "scratch directory kept: %s\n", tmpdir);
-    return rc;
+    return ss_test_scratch_end(ss_test_finish("output_safety"), tmpdir);
 }

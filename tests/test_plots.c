@@ -12,7 +12,6 @@
  *  (d) scenario-keys has a description column. */
 #define _GNU_SOURCE
 #include <fcntl.h>
-#include <ftw.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -21,6 +20,7 @@
 #include <unistd.h>
 
 #include "ss_test.h"
+#include "ss_test_proc.h"
 #include "subsim_io/plots.h"
 
 static const char *bin;
@@ -31,49 +31,17 @@ static char outbuf[1 << 20];
 /* `subsim ARGS...` in the source dir; exit code, stdout+stderr in outbuf. */
 static int run(const char *const *args)
 {
-    const char *argv[40];
-    int n = 0;
-    argv[n++] = bin;
-    for (int i = 0; args[i] && n < 38; i++) argv[n++] = args[i];
-    argv[n] = NULL;
     char outp[600];
     snprintf(outp, sizeof outp, "%s/out.txt", tmpdir);
-    pid_t pid = fork();
-    if (pid == 0) {
-        if (chdir(src) != 0) _exit(127);
-        int fd = open(outp, O_WRONLY | O_CREAT | O_TRUNC, 0644);
-        dup2(fd, 1);
-        dup2(fd, 2);
-        close(fd);
-        execv(bin, (char *const *)argv);
-        _exit(127);
-    }
-    int st = 0;
-    waitpid(pid, &st, 0);
-    outbuf[0] = '\0';
-    FILE *f = fopen(outp, "rb");
-    if (f) {
-        size_t k = fread(outbuf, 1, sizeof outbuf - 1, f);
-        outbuf[k] = '\0';
-        fclose(f);
-    }
-    return WIFEXITED(st) ? WEXITSTATUS(st) : 1000;
+    return ss_test_run(bin, args, src, outp, 0, outbuf, sizeof outbuf);
 }
 
+/* dir/file, whole (malloc'd) or NULL */
 static char *slurp(const char *dir, const char *file)
 {
     char p[1200];
     snprintf(p, sizeof p, "%s/%s", dir, file);
-    FILE *f = fopen(p, "rb");
-    if (!f) return NULL;
-    fseek(f, 0, SEEK_END);
-    long n = ftell(f);
-    fseek(f, 0, SEEK_SET);
-    char *b = malloc((size_t)n + 1);
-    size_t k = fread(b, 1, (size_t)n, f);
-    b[k] = '\0';
-    fclose(f);
-    return b;
+    return ss_test_slurp(p, NULL);
 }
 
 static int png_ok(const char *dir, const char *file)
@@ -260,34 +228,14 @@ static void test_keys(void)
     SS_CHECK("scenario-keys: run.dt_s has its description on its line", line && eol && eol - line > 120);
 }
 
-static int rm_entry(const char *path, const struct stat *sb, int flag, struct FTW *ftw)
-{
-    (void)sb; (void)flag; (void)ftw;
-    return remove(path);
-}
-
 int main(int argc, char **argv)
 {
-    if (argc < 3) {
-        fprintf(stderr, "usage: %s SUBSIM_BINARY SOURCE_DIR\n", argv[0]);
-        return 2;
-    }
-    bin = argv[1];
-    snprintf(src, sizeof src, "%s", argv[2]);
-    snprintf(tmpdir, sizeof tmpdir, "%s/subsim_plots_XXXXXX", getenv("TMPDIR") ? getenv("TMPDIR") : "/tmp");
-    if (!mkdtemp(tmpdir)) {
-        perror("mkdtemp");
-        return 1;
-    }
+    const int setup = ss_test_cli_setup(argc, argv, &bin, src, sizeof src, tmpdir, sizeof tmpdir, "subsim_plots");
+    if (setup) return setup;
     test_single_run();
     test_contact_run();
     test_compare();
     test_compare_contact();
     test_keys();
-    int rc = ss_test_finish("plots");
-    if (rc == 0) nftw(tmpdir, rm_entry, 16, FTW_DEPTH | FTW_PHYS);
-    else {
-        fprintf(stderr, "scratch directory kept: %s\n", tmpdir);
-    }
-    return rc;
+    return ss_test_scratch_end(ss_test_finish("plots"), tmpdir);
 }

@@ -25,6 +25,7 @@
 #include <unistd.h>
 
 #include "ss_test.h"
+#include "ss_test_proc.h"
 
 static const char *bin;
 static char scen[4096];    /* scenarios/bb2_emergency_rise.yaml */
@@ -41,44 +42,26 @@ static void sleep_s(double s)
     }
 }
 
+/* tmpdir/out.txt: where a run's stdout and stderr go */
+static void out_path(char *p, size_t n) { snprintf(p, n, "%s/out.txt", tmpdir); }
+
 /* Starts `subsim ARGS...` (NULL-terminated) in tmpdir with stdout+stderr to tmpdir/out.txt. */
 static pid_t start(const char *const *args)
 {
     const char *argv[MAXARG + 2];
-    int n = 0;
-    argv[n++] = bin;
-    for (int i = 0; args[i] && n < MAXARG; i++) argv[n++] = args[i];
-    argv[n] = NULL;
-    pid_t pid = fork();
-    if (pid == 0) {
-        if (chdir(tmpdir) != 0) _exit(127);
-        int fd = open("out.txt", O_WRONLY | O_CREAT | O_TRUNC, 0644);
-        if (fd < 0) _exit(127);
-        dup2(fd, 1);
-        dup2(fd, 2);
-        close(fd);
-        execv(bin, (char *const *)argv);
-        _exit(127);
-    }
-    return pid;
+    ss_test_argv(bin, args, argv, MAXARG + 2);
+    char p[4200];
+    out_path(p, sizeof p);
+    return ss_test_spawn(argv, tmpdir, p, 0);
 }
 
-/* Waits for pid; returns the exit code (1000 + signal when killed), reads out.txt into outbuf. */
+/* Waits for pid; returns the exit code (1000 + signal when killed: never mistaken for the exit
+ * code 130 of a handled SIGINT), reads out.txt into outbuf. */
 static int finish(pid_t pid)
 {
-    int st = 0;
-    if (pid < 0 || waitpid(pid, &st, 0) < 0) return -1;
     char p[4200];
-    snprintf(p, sizeof p, "%s/out.txt", tmpdir);
-    outbuf[0] = '\0';
-    FILE *f = fopen(p, "rb");
-    if (f) {
-        size_t k = fread(outbuf, 1, sizeof outbuf - 1, f);
-        outbuf[k] = '\0';
-        fclose(f);
-    }
-    /* killed by a signal: 1000 + signal, never mistaken for the exit code 130 of a handled SIGINT */
-    return WIFEXITED(st) ? WEXITSTATUS(st) : WIFSIGNALED(st) ? 1000 + WTERMSIG(st) : -1;
+    out_path(p, sizeof p);
+    return ss_test_wait(pid, p, outbuf, sizeof outbuf);
 }
 
 static int run(const char *const *args) { return finish(start(args)); }
@@ -104,23 +87,7 @@ static char *slurp(const char *dir, const char *file, size_t *len)
 {
     char p[8400];
     path_in(p, sizeof p, dir, file);
-    FILE *f = fopen(p, "rb");
-    if (!f) return NULL;
-    size_t cap = 1 << 16, n = 0;
-    char *buf = malloc(cap);
-    for (;;) {
-        if (n + 4096 + 1 > cap) {
-            cap *= 2;
-            buf = realloc(buf, cap);
-        }
-        size_t k = fread(buf + n, 1, cap - n - 1, f);
-        if (k == 0) break;
-        n += k;
-    }
-    fclose(f);
-    buf[n] = '\0';
-    if (len) *len = n;
-    return buf;
+    return ss_test_slurp(p, len);
 }
 
 static uint64_t fnv1a_file(const char *dir, const char *file, size_t *len)
@@ -569,13 +536,7 @@ int main(int argc, char **argv)
     }
     snprintf(scen, sizeof scen, "%.4000s/scenarios/bb2_emergency_rise.yaml", src_abs);
     snprintf(scen_dir, sizeof scen_dir, "%.4000s/scenarios", src_abs);
-    snprintf(tmpdir, sizeof tmpdir, "/tmp/subsim_robust_cli_XXXXXX");
-    const char *td = getenv("TMPDIR");
-    if (td && td[0]) snprintf(tmpdir, sizeof tmpdir, "%s/subsim_robust_cli_XXXXXX", td);
-    if (!mkdtemp(tmpdir)) {
-        perror("mkdtemp");
-        return 1;
-    }
+    if (ss_test_scratch(tmpdir, sizeof tmpdir, "subsim_robust_cli") != 0) return 1;
     printf("scratch directory %s\n", tmpdir);
     test_determinism();
     test_determinism_engines();
@@ -583,12 +544,5 @@ int main(int argc, char **argv)
     test_divergence();
     test_repros();
     test_extremes();
-    int rc = ss_test_finish("robust_cli");
-    if (rc == 0) {
-        char cmd[4200];
-        snprintf(cmd, sizeof cmd, "rm -rf '%s'", tmpdir);
-        if (system(cmd) != 0) fprintf(stderr, "could not remove %s\n", tmpdir);
-    } else
-        printf("kept %s for inspection\n", tmpdir);
-    return rc;
+    return ss_test_scratch_end(ss_test_finish("robust_cli"), tmpdir);
 }

@@ -22,6 +22,7 @@
 #include <unistd.h>
 
 #include "ss_test.h"
+#include "ss_test_proc.h"
 
 #define HEAD "format: subsim-scenario/1\nname: t\n"
 #define BOX_TANK "boat:\n  tanks:\n    - shape: box\n      size_m: [0.2, 0.2, 0.2]\n"
@@ -143,35 +144,9 @@ static char out[65536];
 /* Runs subsim with the arguments (NULL-terminated) in tmp, output to tmp/out.txt -> out. */
 static int run(const char *const *args)
 {
-    const char *argv[16];
-    int n = 0;
-    argv[n++] = bin;
-    for (int i = 0; args[i] && n < 15; i++) argv[n++] = args[i];
-    argv[n] = NULL;
-    fflush(NULL);
-    pid_t pid = fork();
-    if (pid == 0) {
-        if (chdir(tmp) != 0) _exit(127);
-        int fd = open("out.txt", O_WRONLY | O_CREAT | O_TRUNC, 0644);
-        if (fd < 0) _exit(127);
-        dup2(fd, 1);
-        dup2(fd, 2);
-        close(fd);
-        execv(bin, (char *const *)argv);
-        _exit(127);
-    }
-    int st = 0;
-    if (pid < 0 || waitpid(pid, &st, 0) < 0) return -1;
     char p[512];
     snprintf(p, sizeof p, "%s/out.txt", tmp);
-    out[0] = '\0';
-    FILE *f = fopen(p, "rb");
-    if (f) {
-        size_t k = fread(out, 1, sizeof out - 1, f);
-        out[k] = '\0';
-        fclose(f);
-    }
-    return WIFEXITED(st) ? WEXITSTATUS(st) : 1000 + (WIFSIGNALED(st) ? WTERMSIG(st) : 0);
+    return ss_test_run(bin, args, tmp, p, 0, out, sizeof out);
 }
 
 /* Entries of tmp whose name starts with prefix. */
@@ -209,11 +184,7 @@ int main(int argc, char **argv)
     }
     static char abs_bin[4096];
     bin = realpath(argv[1], abs_bin) ? abs_bin : argv[1]; /* the runs chdir to the scratch dir */
-    snprintf(tmp, sizeof tmp, "/tmp/test_robust_input.XXXXXX");
-    if (!mkdtemp(tmp)) {
-        perror("mkdtemp");
-        return 1;
-    }
+    if (ss_test_scratch(tmp, sizeof tmp, "test_robust_input") != 0) return 1;
     const int ncases = (int)(sizeof CASES / sizeof CASES[0]);
     int categories = 0;
     for (int i = 0; i < ncases; i++) {
@@ -254,8 +225,5 @@ int main(int argc, char **argv)
     }
     printf("test_robust_input: %d cases in %d categories, each through subsim run and subsim validate\n", ncases,
            categories);
-    char cmd[600];
-    snprintf(cmd, sizeof cmd, "rm -rf '%s'", tmp);
-    if (system(cmd) != 0) fprintf(stderr, "warning: could not remove %s\n", tmp);
-    return ss_test_finish("robust_input");
+    return ss_test_scratch_end(ss_test_finish("robust_input"), tmp);
 }

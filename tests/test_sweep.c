@@ -17,63 +17,16 @@
 #include <unistd.h>
 
 #include "ss_test.h"
+#include "ss_test_proc.h"
 
 static const char *bin, *src, *work;
 
 /* Runs argv (NULL-terminated) with stdout+stderr into out (may be NULL); returns the exit code. */
 static int run_argv(char *const argv[], char *out, size_t cap)
 {
-    int pfd[2];
-    if (pipe(pfd) != 0) return -1;
-    pid_t pid = fork();
-    if (pid == 0) {
-        dup2(pfd[1], 1);
-        dup2(pfd[1], 2);
-        close(pfd[0]);
-        close(pfd[1]);
-        execvp(argv[0], argv);
-        _exit(127);
-    }
-    close(pfd[1]);
-    size_t n = 0;
-    char buf[4096];
-    ssize_t k;
-    while ((k = read(pfd[0], buf, sizeof buf)) > 0) {
-        if (out && n + (size_t)k < cap) {
-            memcpy(out + n, buf, (size_t)k);
-            n += (size_t)k;
-        }
-    }
-    close(pfd[0]);
-    if (out) out[n] = '\0';
-    int st;
-    waitpid(pid, &st, 0);
-    return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-}
-
-static void write_file(const char *path, const char *text)
-{
-    FILE *f = fopen(path, "w");
-    if (!f) {
-        fprintf(stderr, "cannot write %s\n", path);
-        exit(1);
-    }
-    fputs(text, f);
-    fclose(f);
-}
-
-static char *read_file(const char *path)
-{
-    FILE *f = fopen(path, "rb");
-    if (!f) return NULL;
-    fseek(f, 0, SEEK_END);
-    long n = ftell(f);
-    fseek(f, 0, SEEK_SET);
-    char *b = malloc((size_t)n + 1);
-    size_t got = fread(b, 1, (size_t)n, f);
-    b[got] = '\0';
-    fclose(f);
-    return b;
+    char outp[1300];
+    snprintf(outp, sizeof outp, "%s/.output.txt", work);
+    return ss_test_wait(ss_test_spawn((const char *const *)argv, NULL, outp, 0), outp, out, cap);
 }
 
 /* The CSV without its last column (wall_time_s). */
@@ -81,7 +34,7 @@ static char *csv_cut(const char *dir)
 {
     char p[1200];
     snprintf(p, sizeof p, "%s/sweep.csv", dir);
-    char *t = read_file(p);
+    char *t = ss_test_slurp(p, NULL);
     if (!t) return NULL;
     char *o = malloc(strlen(t) + 1);
     size_t n = 0;
@@ -153,7 +106,7 @@ static void sweep_file(const char *path, double duration, int depths)
              src, duration, depths ? ", stop.on_surface: true" : "",
              depths ? "  initial.position_m[2]: [5, 6, 7, 8, 9, 10]\n  boat.propeller.kp_n_per_mps: [200, 300]\n" : "",
              depths ? "" : "  - initial.position_m[2]: [10, -0.6]\n    initial.velocity_mps[2]: [0, -2]\n    stop.on_surface: [true, false]\n");
-    write_file(path, t);
+    ss_test_write_file(path, t);
 }
 
 static void check_rows(const char *dir)
@@ -239,12 +192,7 @@ static void local_tests(void)
     snprintf(runs, sizeof runs, "%s.partial/runs", dk);
     sweep_file(fk, ss_test_quick() ? 1.0 : 8.0, 1);
     char *ak[] = {(char *)bin, "sweep", fk, "--out", dk, "--jobs", "2", "--quiet", "--no-plots", NULL};
-    pid_t pid = fork();
-    if (pid == 0) {
-        if (!freopen("/dev/null", "w", stdout) || !freopen("/dev/null", "w", stderr)) _exit(126);
-        execvp(ak[0], ak);
-        _exit(127);
-    }
+    pid_t pid = ss_test_spawn((const char *const *)ak, NULL, "/dev/null", 0);
     struct timespec ts = {0, 20 * 1000 * 1000};
     int waited = 0, st;
     while (count_records(runs) < 8 && waited < 30000 && waitpid(pid, &st, WNOHANG) == 0) {
@@ -337,7 +285,7 @@ static void bad_files(void)
         const char *s = strstr(T[i].body, "scenario: S\n");
         if (s) snprintf(body, sizeof body, "%.*sscenario: %s\n%s", (int)(s - T[i].body), T[i].body, scen, s + 12);
         else snprintf(body, sizeof body, "%s", T[i].body);
-        write_file(f, body);
+        ss_test_write_file(f, body);
         char *a[] = {(char *)bin, "sweep", f, "--out", (char *)work, NULL};
         int rc = run_argv(a, out, sizeof out);
         char where[1300];
@@ -370,7 +318,7 @@ static void lhs_samples(void)
                  "samples:\n  count: 10\n  seed: %d\n  method: lhs\n  ranges:\n"
                  "    initial.position_m[2]: [5, 15]\n    initial.attitude_deg[1]: [-5, 5]\n",
                  src, seeds[k]);
-        write_file(f, t);
+        ss_test_write_file(f, t);
         char *a[] = {(char *)bin, "sweep", f, "--out", d, "--quiet", "--no-plots", NULL};
         SS_CHECK_EQ_INT("lhs sweep", 0, run_argv(a, out, sizeof out));
         char p[1300];

@@ -17,6 +17,7 @@
 #include <unistd.h>
 
 #include "ss_test.h"
+#include "ss_test_proc.h"
 
 #define SKIP 77
 #define PI 3.14159265358979323846
@@ -51,20 +52,8 @@ static int subsim(const char *args, char *out, size_t cap)
 
 static unsigned char *slurp(const char *path, size_t *n)
 {
-    FILE *f = fopen(path, "rb");
-    if (!f) return NULL;
-    fseek(f, 0, SEEK_END);
-    long l = ftell(f);
-    fseek(f, 0, SEEK_SET);
-    unsigned char *b = l >= 0 ? malloc((size_t)l + 1) : NULL;
-    if (b && fread(b, 1, (size_t)l, f) != (size_t)l) {
-        free(b);
-        b = NULL;
-    }
-    fclose(f);
-    if (b) b[l] = 0;
-    *n = b ? (size_t)l : 0;
-    return b;
+    *n = 0;
+    return (unsigned char *)ss_test_slurp(path, n);
 }
 
 /* trajectory.csv columns t_s, x_m, y_m, z_m, roll_deg, pitch_deg, yaw_deg */
@@ -75,29 +64,7 @@ typedef struct Traj {
 
 static int traj_load(const char *path, Traj *t)
 {
-    FILE *f = fopen(path, "r");
-    t->n = 0;
-    t->r = NULL;
-    if (!f) return -1;
-    char line[4096];
-    long cap = 0;
-    if (!fgets(line, sizeof line, f)) {
-        fclose(f);
-        return -1;
-    }
-    while (fgets(line, sizeof line, f)) {
-        if (t->n >= cap) {
-            cap = cap ? 2 * cap : 1024;
-            t->r = realloc(t->r, sizeof(double[7]) * (size_t)cap);
-        }
-        char *p = line;
-        for (int k = 0; k < 7; k++) {
-            t->r[t->n][k] = strtod(p, &p);
-            if (*p == ',') p++;
-        }
-        t->n++;
-    }
-    fclose(f);
+    t->r = (double(*)[7])ss_test_csv_numbers(path, 7, &t->n);
     return t->n > 1 ? 0 : -1;
 }
 
@@ -120,41 +87,17 @@ typedef struct Tanks {
 
 static int tanks_load(const char *path, Tanks *t)
 {
-    FILE *f = fopen(path, "r");
-    t->n = 0;
-    t->r = NULL;
-    if (!f) return -1;
-    char line[4096];
-    long cap = 0;
-    if (!fgets(line, sizeof line, f)) {
-        fclose(f);
-        return -1;
+    double *v = ss_test_csv_numbers(path, 15, &t->n);
+    t->r = t->n > 0 ? malloc(sizeof(double[4]) * (size_t)t->n) : NULL;
+    for (long i = 0; t->r && i < t->n; i++) {
+        const double *row = v + 15 * i;
+        t->r[i][0] = row[0];
+        t->r[i][1] = row[1];
+        t->r[i][2] = row[3];
+        t->r[i][3] = row[14];
     }
-    while (fgets(line, sizeof line, f)) {
-        if (t->n >= cap) {
-            cap = cap ? 2 * cap : 1024;
-            t->r = realloc(t->r, sizeof(double[4]) * (size_t)cap);
-        }
-        char *p = line;
-        double v[16] = {0};
-        for (int k = 0; k < 16 && *p; k++) {
-            if (k == 2) { /* the name */
-                p = strchr(p, ',');
-                if (!p) break;
-                p++;
-                continue;
-            }
-            v[k] = strtod(p, &p);
-            if (*p == ',') p++;
-        }
-        t->r[t->n][0] = v[0];
-        t->r[t->n][1] = v[1];
-        t->r[t->n][2] = v[3];
-        t->r[t->n][3] = v[14];
-        t->n++;
-    }
-    fclose(f);
-    return t->n > 1 ? 0 : -1;
+    free(v);
+    return t->r && t->n > 1 ? 0 : -1;
 }
 
 /* Column k (2 mass, 3 level) of tank j at time T, linear. */
