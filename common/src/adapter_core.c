@@ -202,6 +202,23 @@ ssStatus ss_adapter_core_loads(ssAdapterCore *c, ssLoads *out, ssError *err)
     return ss_model_loads(c->model, &c->work, c->t, x, out, err);
 }
 
+double ss_adapter_core_time(const ssAdapterCore *c) { return c ? c->t : (double)NAN; }
+
+ssStatus ss_adapter_core_set_time(ssAdapterCore *c, double t, ssError *err)
+{
+    if (!isfinite(t)) return ss_error_set(err, SS_ERR_INVALID, "t", "time %g s: expected a finite time", t);
+    c->t = t;
+    return SS_OK;
+}
+
+ssStatus ss_adapter_core_set_mass(ssAdapterCore *c, const ssMassProps *mp, const double ma[6][6], ssError *err)
+{
+    double x[SS_MAX_STATE];
+    ssStatus st = ss_adapter_core_state(c, x, err); /* a finite body first */
+    if (st != SS_OK) return st;
+    return ss_adapter_core_push_mass(c, mp, ma, 0, err);
+}
+
 static ssStatus prestep(ssAdapterCore *c, double dt, int timed, ssError *err)
 {
     if (!(isfinite(dt) && dt > 0.0))

@@ -329,14 +329,12 @@ extern "C" ssStatus ss_bullet_sub_set_state(ssBulletSub *s, const double *x, ssE
     return ss_adapter_core_set_state(&s->core, x, write_body, err);
 }
 
-extern "C" double ss_bullet_sub_time(const ssBulletSub *s) { return s ? s->core.t : (double)NAN; }
+extern "C" double ss_bullet_sub_time(const ssBulletSub *s) { return ss_adapter_core_time(s ? &s->core : nullptr); }
 
 extern "C" ssStatus ss_bullet_sub_set_time(ssBulletSub *s, double t, ssError *err)
 {
     if (!s) return ss_error_set(err, SS_ERR_INVALID, "sub", "no sub (NULL)");
-    if (!std::isfinite(t)) return ss_error_set(err, SS_ERR_INVALID, "t", "time %g s: expected a finite time", t);
-    s->core.t = t;
-    return SS_OK;
+    return ss_adapter_core_set_time(&s->core, t, err);
 }
 
 extern "C" ssStatus ss_bullet_sub_loads(ssBulletSub *s, ssLoads *out, ssError *err)
@@ -348,10 +346,7 @@ extern "C" ssStatus ss_bullet_sub_loads(ssBulletSub *s, ssLoads *out, ssError *e
 extern "C" ssStatus ss_bullet_sub_set_mass(ssBulletSub *s, const ssMassProps *mp, const double ma[6][6], ssError *err)
 {
     if (!s || !mp || !ma) return ss_error_set(err, SS_ERR_INVALID, "sub", "NULL argument");
-    double x[SS_MAX_STATE];
-    ssStatus st = ss_adapter_core_state(&s->core, x, err); /* a finite body first */
-    if (st != SS_OK) return st;
-    return ss_adapter_core_push_mass(&s->core, mp, ma, 0, err);
+    return ss_adapter_core_set_mass(&s->core, mp, ma, err);
 }
 
 extern "C" void ss_bullet_sub_reset_history(ssBulletSub *s)

@@ -383,14 +383,12 @@ ssStatus ss_ode_sub_set_state(ssOdeSub *s, const double *x, ssError *err)
     return ss_adapter_core_set_state(&s->core, x, write_body, err);
 }
 
-double ss_ode_sub_time(const ssOdeSub *s) { return s ? s->core.t : (double)NAN; }
+double ss_ode_sub_time(const ssOdeSub *s) { return ss_adapter_core_time(s ? &s->core : NULL); }
 
 ssStatus ss_ode_sub_set_time(ssOdeSub *s, double t, ssError *err)
 {
     if (!s) return ss_error_set(err, SS_ERR_INVALID, "sub", "no sub (NULL)");
-    if (!isfinite(t)) return ss_error_set(err, SS_ERR_INVALID, "t", "time %g s: expected a finite time", t);
-    s->core.t = t;
-    return SS_OK;
+    return ss_adapter_core_set_time(&s->core, t, err);
 }
 
 ssStatus ss_ode_sub_loads(ssOdeSub *s, ssLoads *out, ssError *err)
@@ -402,10 +400,7 @@ ssStatus ss_ode_sub_loads(ssOdeSub *s, ssLoads *out, ssError *err)
 ssStatus ss_ode_sub_set_mass(ssOdeSub *s, const ssMassProps *mp, const double ma[6][6], ssError *err)
 {
     if (!s || !mp || !ma) return ss_error_set(err, SS_ERR_INVALID, "sub", "NULL argument");
-    double x[SS_MAX_STATE];
-    ssStatus st = ss_adapter_core_state(&s->core, x, err); /* a finite body first */
-    if (st != SS_OK) return st;
-    return ss_adapter_core_push_mass(&s->core, mp, ma, 0, err);
+    return ss_adapter_core_set_mass(&s->core, mp, ma, err);
 }
 
 ssStatus ss_ode_sub_contact_surface(const ssOdeSub *s, double dt, int n, dSurfaceParameters *o, ssError *err)

@@ -151,15 +151,35 @@ void ss_adapter_core_initial_body(ssAdapterCore *c, ssEngineBody *eb);
  *  ops->push_mass, unless the body already holds exactly them. On error nothing changes. */
 ssStatus ss_adapter_core_push_mass(ssAdapterCore *c, const ssMassProps *mp, const double ma[6][6],
                                    int in_step, ssError *err);
-/** sim.h's state vector from the engine body now (SS_ERR_NUMERIC naming the non-finite body
- *  field and the clock). */
+/* ---- the sub API every adapter has ----------------------------------------------------------
+ * ss_ode_sub_state / ss_bullet_sub_state, ..._set_state, ..._time, ..._set_time, ..._loads and
+ * ..._set_mass are these functions on the sub's core (after a NULL check: SS_ERR_INVALID naming
+ * "sub"); their meaning is documented here, once. */
+
+/** sim.h's state vector (ss_model_state_size entries, at most SS_MAX_STATE) from the engine body
+ *  now: position of O (NED), quaternion FRD->NED, nu about O; the propeller integral and the
+ *  blow states from the core. SS_ERR_NUMERIC naming the non-finite body field and the clock. */
 ssStatus ss_adapter_core_state(const ssAdapterCore *c, double x[SS_MAX_STATE], ssError *err);
 /** Puts the engine body (through `write`) and the extra states at x (validated: finite, unit-ish
- *  quaternion) and restarts the acceleration history. */
+ *  quaternion: SS_ERR_INVALID), keeping the current mass properties, and restarts the
+ *  acceleration history. */
 ssStatus ss_adapter_core_set_state(ssAdapterCore *c, const double *x,
                                    void (*write)(void *eng, const ssEngineBody *eb), ssError *err);
-/** The load path at the current body state and clock. */
+/** The clock: the time of the next prestep (ODE) or substep (Bullet), s (t0 + the dts so far).
+ *  NaN for a NULL core. */
+double ss_adapter_core_time(const ssAdapterCore *c);
+/** Sets the clock (e.g. to restart a scenario), s: SS_ERR_INVALID naming "t" unless finite. */
+ssStatus ss_adapter_core_set_time(ssAdapterCore *c, double t, ssError *err);
+/** The load path's output at the current body state and clock, evaluated afresh (ss_model_loads;
+ *  for outputs). */
 ssStatus ss_adapter_core_loads(ssAdapterCore *c, ssLoads *out, ssError *err);
+/** Pushes mass properties mp (FRD, inertia about mp->com) and added mass ma (about O, FRD; as in
+ *  ssLoads) into the body from outside a step, through the path the prestep uses
+ *  (ss_adapter_core_push_mass: split, validation, COM move with the velocity correction, shapes
+ *  re-offset), once the body is checked finite (ss_adapter_core_state). On an error nothing
+ *  changes. The next prestep pushes the model's again; for tests and users who drive the mass
+ *  themselves. */
+ssStatus ss_adapter_core_set_mass(ssAdapterCore *c, const ssMassProps *mp, const double ma[6][6], ssError *err);
 /** One prestep of dt > 0 s (the sequence at the top). On an error no force has been added and
  *  the clock has not advanced. */
 ssStatus ss_adapter_core_prestep(ssAdapterCore *c, double dt, ssError *err);

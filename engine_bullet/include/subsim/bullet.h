@@ -145,20 +145,19 @@ ssStatus ss_bullet_sub_error(const ssBulletSub *sub, ssError *err);
  *  again from the next substep. NULL: no-op. */
 void ss_bullet_sub_clear_error(ssBulletSub *sub);
 
-/** sim.h's state vector (ss_model_state_size entries) from the body now: position of O (NED),
- *  quaternion FRD->NED, nu about O; the propeller integral and the blow states from the sub.
- *  SS_ERR_INVALID for a NULL sub, SS_ERR_NUMERIC if the body holds non-finite values. */
+/* The sub API every adapter has, on this sub's core: meanings in subsim/adapter_core.h ("the sub
+ * API every adapter has"); a NULL sub or pointer argument is SS_ERR_INVALID naming "sub". */
+/** ss_adapter_core_state: sim.h's state vector from the body now. */
 ssStatus ss_bullet_sub_state(const ssBulletSub *sub, double x[SS_MAX_STATE], ssError *err);
-/** Puts the body at state x (current mass properties kept); restarts the acceleration history. */
+/** ss_adapter_core_set_state: the body (and the sub's extra states) at x. */
 ssStatus ss_bullet_sub_set_state(ssBulletSub *sub, const double *x, ssError *err);
-/** The sub's clock: the time of the next substep, s. */
+/** ss_adapter_core_time: the time of the next substep, s (NaN for a NULL sub). */
 double ss_bullet_sub_time(const ssBulletSub *sub);
-/** Sets the sub's clock, s (finite; SS_ERR_INVALID otherwise). */
+/** ss_adapter_core_set_time: sets the sub's clock, s. */
 ssStatus ss_bullet_sub_set_time(ssBulletSub *sub, double t, ssError *err);
-/** The load path at the current body state and clock (evaluated afresh). */
+/** ss_adapter_core_loads: the load path at the body state and clock now. */
 ssStatus ss_bullet_sub_loads(ssBulletSub *sub, ssLoads *out, ssError *err);
-/** Pushes mp (FRD, inertia about mp->com) and ma (about O, FRD) through the substep's path.
- *  On error nothing changes. */
+/** ss_adapter_core_set_mass: pushes mp and ma into the body (compound re-offset, setMassProps). */
 ssStatus ss_bullet_sub_set_mass(ssBulletSub *sub, const ssMassProps *mp, const double ma[6][6],
                                 ssError *err);
 /** Forgets the previous-substep acceleration (call after teleporting the body yourself). */

@@ -132,27 +132,19 @@ void ss_ode_sub_destroy(ssOdeSub *sub);
  *          On an error no force has been added for this step and the clock has not advanced. */
 ssStatus ss_ode_sub_prestep(ssOdeSub *sub, double dt, ssError *err);
 
-/** sim.h's state vector (ss_model_state_size entries, at most SS_MAX_STATE) from the body now:
- *  position of O (NED), quaternion FRD->NED, nu about O; the propeller integral and the blow
- *  states from the sub. SS_ERR_NUMERIC if the body holds non-finite values. */
+/* The sub API every adapter has, on this sub's core: meanings in subsim/adapter_core.h ("the sub
+ * API every adapter has"); a NULL sub or pointer argument is SS_ERR_INVALID naming "sub". */
+/** ss_adapter_core_state: sim.h's state vector from the body now. */
 ssStatus ss_ode_sub_state(const ssOdeSub *sub, double x[SS_MAX_STATE], ssError *err);
-/** Puts the body at state x (and the sub's extra states), keeping the current mass properties;
- *  restarts the acceleration history. x is validated (finite, quaternion norm > 0). */
+/** ss_adapter_core_set_state: the body (and the sub's extra states) at x. */
 ssStatus ss_ode_sub_set_state(ssOdeSub *sub, const double *x, ssError *err);
-/** The sub's clock, s: the time of the next prestep (t0 + sum of the prestep dts). */
+/** ss_adapter_core_time: the time of the next prestep, s (NaN for a NULL sub). */
 double ss_ode_sub_time(const ssOdeSub *sub);
-/** Sets the sub's clock (e.g. to restart a scenario), s, finite. */
+/** ss_adapter_core_set_time: sets the sub's clock, s. */
 ssStatus ss_ode_sub_set_time(ssOdeSub *sub, double t, ssError *err);
-
-/** The load path's output at the current body state and clock (for outputs: it evaluates
- *  ss_model_loads afresh). */
+/** ss_adapter_core_loads: the load path at the body state and clock now. */
 ssStatus ss_ode_sub_loads(ssOdeSub *sub, ssLoads *out, ssError *err);
-
-/** Pushes mass properties mp (FRD, inertia about mp->com) and added mass ma (about O, FRD; as
- *  in ssLoads) into the body through the same path the prestep uses (split, validation, COM
- *  move with velocity correction, geom re-offset, dBodySetMass). On error nothing is changed.
- *  The prestep overwrites them with the model's at the next step; exposed for tests and users
- *  who drive the mass themselves. */
+/** ss_adapter_core_set_mass: pushes mp and ma into the body (geoms re-offset, dBodySetMass). */
 ssStatus ss_ode_sub_set_mass(ssOdeSub *sub, const ssMassProps *mp, const double ma[6][6],
                              ssError *err);
 
