@@ -179,15 +179,19 @@ MotionOpts motion_default_opts(void)
     return o;
 }
 
+void *motion_or_die(void *p, const char *what, const ssError *err)
+{
+    if (!p) {
+        fprintf(stderr, "%s: %s%s%s\n", what, err->field, err->field[0] ? ": " : "", err->message);
+        exit(1);
+    }
+    return p;
+}
+
 ssModel *motion_model_or_die(const ssScenario *sc)
 {
     ssError err = {0};
-    ssModel *m = ss_model_create(sc, &err);
-    if (!m) {
-        fprintf(stderr, "model: %s\n", err.message);
-        exit(1);
-    }
-    return m;
+    return motion_or_die(ss_model_create(sc, &err), "model", &err);
 }
 
 double motion_pitch_of(const double *x)

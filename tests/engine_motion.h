@@ -101,6 +101,9 @@ double motion_push_invalid(const MotionProbe *p, const ssMassProps *mp, const do
  * velocity (m/s) across a push. */
 #define MOTION_PUSH_POS_TOL 1e-9
 #define MOTION_PUSH_VEL_TOL 1e-9
+/* p, or (p NULL) "what: field: message" of err on stderr and exit(1): for what a test cannot go
+ * on without (a model, a world, a sub) */
+void *motion_or_die(void *p, const char *what, const ssError *err);
 ssModel *motion_model_or_die(const ssScenario *sc);
 double motion_pitch_of(const double *x);
 

@@ -27,12 +27,7 @@ static ssBulletWorld *world_create(void)
 {
     const double g[3] = {0, 0, -9.81};
     ssError err = {0};
-    ssBulletWorld *w = ss_bullet_world_create(g, &err);
-    if (!w) {
-        fprintf(stderr, "world: %s\n", err.message);
-        exit(1);
-    }
-    return w;
+    return motion_or_die(ss_bullet_world_create(g, &err), "world", &err);
 }
 
 /* one frame of dt with n substeps of dt/n (the frame is nudged by 1e-12 relative so that
@@ -47,12 +42,7 @@ static int frame(ssBulletWorld *w, double dt, int n)
 static ssBulletSub *sub_or_die(ssBulletWorld *w, const ssModel *m, const ssBulletDef *def)
 {
     ssError err = {0};
-    ssBulletSub *s = ss_bullet_sub_create(ss_bullet_world_handle(w), m, def, &err);
-    if (!s) {
-        fprintf(stderr, "ss_bullet_sub_create: %s: %s\n", err.field, err.message);
-        exit(1);
-    }
-    return s;
+    return motion_or_die(ss_bullet_sub_create(ss_bullet_world_handle(w), m, def, &err), "ss_bullet_sub_create", &err);
 }
 
 /* ---- the Bullet MotionEngine: a user's world (gravity on, the helper's, z up) with one sub ---- */

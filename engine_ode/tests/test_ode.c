@@ -43,6 +43,18 @@ static void world_destroy(World *w)
     dWorldDestroy(w->world);
 }
 
+/* The default scenario's model *m with the default definition *def in a user's world *w (all the
+ * test's to destroy); the sub, or the test exits */
+static ssOdeSub *default_sub(ssModel **m, ssOdeDef *def, World *w)
+{
+    ssScenario sc = ss_default_scenario();
+    *m = model_or_die(&sc);
+    *def = ss_default_ode_def();
+    *w = world_create(&def->frame);
+    ssError err = {0};
+    return motion_or_die(ss_ode_sub_create(w->world, w->space, *m, def, &err), "ss_ode_sub_create", &err);
+}
+
 /* ---- the ODE MotionEngine: a user's world (gravity on) with one sub ------------------------ */
 
 static void *ode_world_create(const ssWorldFrame *f)
@@ -139,14 +151,11 @@ static void snap_diff(const void *pa, const void *pb, double *dpos, double *dvel
 
 static void test_mass_push(void)
 {
-    ssScenario sc = ss_default_scenario();
-    ssModel *m = model_or_die(&sc);
-    ssOdeDef def = ss_default_ode_def();
-    World w = world_create(&def.frame);
+    ssModel *m;
+    ssOdeDef def;
+    World w;
+    ssOdeSub *s = default_sub(&m, &def, &w);
     ssError err = {0};
-    ssOdeSub *s = ss_ode_sub_create(w.world, w.space, m, &def, &err);
-    SS_CHECK("create", s != NULL);
-    if (!s) return;
     SS_CHECK_EQ_INT("hull, casing and sail geoms", 3, ss_ode_sub_geom_count(s));
     double x[SS_MAX_STATE];
     ss_ode_sub_state(s, x, &err);
@@ -256,12 +265,10 @@ static double max_depth(dGeomID a, dGeomID b)
 
 static void test_geometry(void)
 {
-    ssScenario sc = ss_default_scenario();
-    ssModel *m = model_or_die(&sc);
-    ssOdeDef def = ss_default_ode_def();
-    World w = world_create(&def.frame);
-    ssError err = {0};
-    ssOdeSub *s = ss_ode_sub_create(w.world, w.space, m, &def, &err);
+    ssModel *m;
+    ssOdeDef def;
+    World w;
+    ssOdeSub *s = default_sub(&m, &def, &w);
     /* upright at 10 m depth, heading north: engine (x, y, z) = (N, -E, -D); O at z = -10 */
     dGeomID hull = ss_ode_sub_geom(s, 0), casing = ss_ode_sub_geom(s, 1), sail = ss_ode_sub_geom(s, 2);
     dReal aabb[6];
