@@ -1,9 +1,11 @@
 /* The free-motion tests of issues 4 and 5, one code for every engine adapter: agreement with
  * the reference simulator and first-order convergence, the start-up spectral radius, the
  * predicted-acceleration option, world-frame independence, the pressure-driven blow, a tumbling
- * body with products of inertia, added-mass stability at A/m = 5 and 30, a 10-minute run. Each
- * engine's test supplies a MotionEngine table (a user's world with gravity on, one sub in it)
- * and calls these; its own engine-specific tests stay in its file. */
+ * body with products of inertia, added-mass stability at A/m = 5 and 30, a 10-minute run; and the
+ * parts of the mass-push tests that do not depend on the engine (lively state, hull points, large
+ * and invalid pushes). Each engine's test supplies a MotionEngine table of its own calls (a
+ * user's world with gravity on, one sub in it; state and counters come from the sub's adapter
+ * core) and runs motion_run_cases; its engine-specific tests stay in its file. */
 #ifndef SUBSIM_TEST_ENGINE_MOTION_H
 #define SUBSIM_TEST_ENGINE_MOTION_H
 
