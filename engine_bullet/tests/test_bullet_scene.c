@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "engine_motion.h"
+#include "engine_test.h"
 #include "ss_test.h"
 #include "subsim/bullet.h"
 
@@ -85,20 +86,15 @@ static void test_joint(void)
 
     ssLoads L;
     ss_bullet_sub_loads(sub, &L, &e);
-    ssMassProps mp = L.mass;
+    ssMassProps mp;
+    engine_test_com_move(&L, &mp);
     double before[3], after[3], j1[3], j2[3], j2_before[3];
     ss_bullet_sub_hull_point(sub, ae, before, pv);
     ss_bullet_world_joint_state(w, ij, NULL, j2_before, NULL, NULL);
-    mp.com[0] -= 0.25;
-    mp.com[2] += 0.1;
     SS_CHECK("mass push", ss_bullet_sub_set_mass(sub, &mp, SS_CONST_M6(L.ma), &e) == SS_OK);
     ss_bullet_sub_hull_point(sub, ae, after, pv);
     ss_bullet_world_joint_state(w, ij, j1, j2, NULL, NULL);
-    printf("bullet joint after a 0.27 m COM move: hull point moved %.3g m, pivot on the hull vs hull "
-           "point %.3g m, ball-side pivot moved %.3g m\n", dist3(before, after), dist3(j1, after), dist3(j2, j2_before));
-    SS_CHECK_NEAR("hull point does not move", 0.0, dist3(before, after), 1e-9);
-    SS_CHECK_NEAR("joint pivot stays on the hull point", 0.0, dist3(j1, after), 1e-9);
-    SS_CHECK_NEAR("other side's pivot untouched", 0.0, dist3(j2, j2_before), 1e-12);
+    engine_test_joint_push("bullet", "pivot", dist3(before, after), dist3(j1, after), dist3(j2, j2_before));
 
     SS_CHECK("detach", ss_bullet_sub_detach_constraint(sub, c) == 1);
     mp.com[0] += 0.25;
@@ -119,10 +115,7 @@ static void test_joint(void)
     }
     ssBulletStats st;
     ss_bullet_sub_stats(sub, &st);
-    printf("bullet joint over a 6 s blow (largest COM step %.3g m): pivot vs hull point max %.3g m, "
-           "joint error max %.3g m\n", st.com_shift_max, max_anchor, max_err);
-    SS_CHECK_NEAR("pivot on the hull point after every step", 0.0, max_anchor, 1e-9);
-    SS_CHECK_NEAR("joint error bounded (< 1 mm)", 0.0, max_err, 1e-3);
+    engine_test_joint_blow("bullet", "pivot", "step", st.com_shift_max, max_anchor, max_err);
     ss_bullet_sub_detach_constraint(sub, c);
     SS_CHECK("joint removed", ss_bullet_world_remove_joint(w, ij, NULL) == SS_OK);
     ss_bullet_sub_destroy(sub);

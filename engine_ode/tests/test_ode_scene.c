@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "engine_motion.h"
+#include "engine_test.h"
 #include "ss_test.h"
 #include "subsim/ode.h"
 
@@ -85,25 +86,20 @@ static void test_joint(void)
     /* a large COM move through the adapter's push path: 0.25 m aft and 0.1 m down */
     ssLoads L;
     ss_ode_sub_loads(sub, &L, &e);
-    ssMassProps mp = L.mass;
+    ssMassProps mp;
+    engine_test_com_move(&L, &mp);
     double before[3], a1[3], a2[3], after[3], a2_before[3];
     ss_ode_sub_hull_point(sub, anchor, before, NULL);
     dVector3 v;
     dJointGetBallAnchor2(j, v);
     for (int i = 0; i < 3; i++) a2_before[i] = v[i];
-    mp.com[0] -= 0.25;
-    mp.com[2] += 0.1;
     SS_CHECK("mass push", ss_ode_sub_set_mass(sub, &mp, SS_CONST_M6(L.ma), &e) == SS_OK);
     ss_ode_sub_hull_point(sub, anchor, after, NULL);
     dJointGetBallAnchor(j, v);
     for (int i = 0; i < 3; i++) a1[i] = v[i];
     dJointGetBallAnchor2(j, v);
     for (int i = 0; i < 3; i++) a2[i] = v[i];
-    printf("ode joint after a 0.27 m COM move: hull point moved %.3g m, anchor on the hull vs hull "
-           "point %.3g m, ball-side anchor moved %.3g m\n", dist3(before, after), dist3(a1, after), dist3(a2, a2_before));
-    SS_CHECK_NEAR("hull point does not move", 0.0, dist3(before, after), 1e-9);
-    SS_CHECK_NEAR("joint anchor stays on the hull point", 0.0, dist3(a1, after), 1e-9);
-    SS_CHECK_NEAR("other side's anchor untouched", 0.0, dist3(a2, a2_before), 1e-12);
+    engine_test_joint_push("ode", "anchor", dist3(before, after), dist3(a1, after), dist3(a2, a2_before));
 
     /* control: without the registration the anchor would be off by the COM move */
     SS_CHECK("detach", ss_ode_sub_detach_joint(sub, j) == 1);
@@ -133,10 +129,7 @@ static void test_joint(void)
     }
     ssOdeStats st;
     ss_ode_sub_stats(sub, &st);
-    printf("ode joint over a 6 s blow (largest COM step %.3g m): anchor vs hull point max %.3g m, "
-           "joint error max %.3g m\n", st.com_shift_max, max_anchor, max_err);
-    SS_CHECK_NEAR("anchor on the hull point after every push", 0.0, max_anchor, 1e-9);
-    SS_CHECK_NEAR("joint error bounded (< 1 mm)", 0.0, max_err, 1e-3);
+    engine_test_joint_blow("ode", "anchor", "push", st.com_shift_max, max_anchor, max_err);
     dJointDestroy(j);
     ss_ode_sub_destroy(sub);
     dBodyDestroy(ball);
