@@ -34,11 +34,12 @@ static inline void engine_test_box_mesh_floater(const ssFloaterDef *fd)
  * engine calls the joint's attachment point ("anchor", "pivot") ------------------------------ */
 
 /* The large COM move the joint tests push: the loads' mass properties moved 0.25 m aft, 0.1 m down */
-static inline void engine_test_com_move(const ssLoads *L, ssMassProps *mp)
+static inline ssMassProps engine_test_com_move(const ssLoads *L)
 {
-    *mp = L->mass;
-    mp->com[0] -= 0.25;
-    mp->com[2] += 0.1;
+    ssMassProps mp = L->mass;
+    mp.com[0] -= 0.25;
+    mp.com[2] += 0.1;
+    return mp;
 }
 
 /* After the COM move (m): the hull point moved by `moved`, the joint's hull-side point is

@@ -86,8 +86,7 @@ static void test_joint(void)
 
     ssLoads L;
     ss_bullet_sub_loads(sub, &L, &e);
-    ssMassProps mp;
-    engine_test_com_move(&L, &mp);
+    ssMassProps mp = engine_test_com_move(&L);
     double before[3], after[3], j1[3], j2[3], j2_before[3];
     ss_bullet_sub_hull_point(sub, ae, before, pv);
     ss_bullet_world_joint_state(w, ij, NULL, j2_before, NULL, NULL);

@@ -86,8 +86,7 @@ static void test_joint(void)
     /* a large COM move through the adapter's push path: 0.25 m aft and 0.1 m down */
     ssLoads L;
     ss_ode_sub_loads(sub, &L, &e);
-    ssMassProps mp;
-    engine_test_com_move(&L, &mp);
+    ssMassProps mp = engine_test_com_move(&L);
     double before[3], a1[3], a2[3], after[3], a2_before[3];
     ss_ode_sub_hull_point(sub, anchor, before, NULL);
     dVector3 v;
