@@ -125,7 +125,7 @@ ssStatus motion_probe_push(const MotionProbe *p, const ssMassProps *mp, const do
                            double *dvel, ssError *err)
 {
     p->snap(p->sub, p->a);
-    const ssStatus st = p->e->set_mass(p->sub, mp, ma, err);
+    const ssStatus st = ss_adapter_core_set_mass(p->e->core(p->sub), mp, ma, err);
     p->snap(p->sub, p->b);
     p->diff(p->a, p->b, dpos, dvel);
     return st;
@@ -145,7 +145,7 @@ void motion_push_large(const MotionProbe *p, double vel_tol, ssMassProps *mp, do
 {
     ssError err = {0};
     ssLoads L;
-    SS_CHECK_EQ_INT("loads before the large push", SS_OK, p->e->loads(p->sub, &L, &err));
+    SS_CHECK_EQ_INT("loads before the large push", SS_OK, ss_adapter_core_loads(p->e->core(p->sub), &L, &err));
     motion_large_push(&p->e->core(p->sub)->em->mass, &L, mp, ma);
     double dp, dv;
     SS_CHECK_EQ_INT("large push", SS_OK, motion_probe_push(p, mp, SS_CONST_M6(ma), &dp, &dv, &err));
@@ -159,11 +159,11 @@ double motion_push_invalid(const MotionProbe *p, const ssMassProps *mp, const do
     ssMassProps bad = *mp;
     bad.inertia[0][1] = bad.inertia[1][0] = 200.0;
     p->snap(p->sub, p->a);
-    SS_CHECK_EQ_INT("non-positive-definite tensor rejected", SS_ERR_INVALID, p->e->set_mass(p->sub, &bad, ma, first));
+    SS_CHECK_EQ_INT("non-positive-definite tensor rejected", SS_ERR_INVALID, ss_adapter_core_set_mass(p->e->core(p->sub), &bad, ma, first));
     bad = *mp;
     bad.mass = NAN;
     ssError err = {0};
-    SS_CHECK_EQ_INT("NaN mass rejected", SS_ERR_INVALID, p->e->set_mass(p->sub, &bad, ma, &err));
+    SS_CHECK_EQ_INT("NaN mass rejected", SS_ERR_INVALID, ss_adapter_core_set_mass(p->e->core(p->sub), &bad, ma, &err));
     SS_CHECK("names boat.mass", strcmp(err.field, "boat.mass") == 0);
     p->snap(p->sub, p->b);
     double dp, dv;

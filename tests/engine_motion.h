@@ -49,12 +49,9 @@ typedef struct MotionEngine {
     void (*sub_destroy)(void *s);
     /* one frame of dt as n equal (sub)steps */
     ssStatus (*frame)(void *w, void *s, double dt, int n, ssError *err);
-    /* the sub's mass push (ss_ode_sub_set_mass, ss_bullet_sub_set_mass) */
-    ssStatus (*set_mass)(void *s, const ssMassProps *mp, const double ma[6][6], ssError *err);
-    /* the load path at the sub's state and clock now (ss_ode_sub_loads, ss_bullet_sub_loads) */
-    ssStatus (*loads)(void *s, ssLoads *L, ssError *err);
-    /* the sub's adapter core (ss_ode_sub_core, ss_bullet_sub_core): state and counters from it */
-    const ssAdapterCore *(*core)(const void *s);
+    /* the sub's adapter core (ss_ode_sub_core, ss_bullet_sub_core): the sub API every engine has
+     * (state, set_state, loads, set_mass: subsim/adapter_core.h) and the counters, once */
+    ssAdapterCore *(*core)(void *s);
     int has_axes; /* 1: a principal frame (Bullet); 0: the engine takes the full tensor (ODE) */
     /* the engine's own checks for an added-mass model of A/m = ratio (schemes it refuses); NULL: none */
     void (*added_mass_extra)(const ssModel *m, double ratio);

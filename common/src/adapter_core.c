@@ -166,8 +166,12 @@ ssStatus ss_adapter_core_push_mass(ssAdapterCore *c, const ssMassProps *mp, cons
     return SS_OK;
 }
 
+static ssStatus no_sub(ssError *err) { return ss_error_set(err, SS_ERR_INVALID, "sub", "%s", "no sub (NULL)"); }
+
 ssStatus ss_adapter_core_state(const ssAdapterCore *c, double x[SS_MAX_STATE], ssError *err)
 {
+    if (!c) return no_sub(err);
+    if (!x) return ss_error_set(err, SS_ERR_INVALID, "x", "%s", "no state vector (NULL)");
     ssEngineBody eb;
     c->ops->read_body(c->eng, &eb);
     ssStatus st = check_body(c, &eb, err);
@@ -177,9 +181,10 @@ ssStatus ss_adapter_core_state(const ssAdapterCore *c, double x[SS_MAX_STATE], s
     return SS_OK;
 }
 
-ssStatus ss_adapter_core_set_state(ssAdapterCore *c, const double *x, void (*write)(void *eng, const ssEngineBody *eb),
-                                   ssError *err)
+ssStatus ss_adapter_core_set_state(ssAdapterCore *c, const double *x, ssError *err)
 {
+    if (!c) return no_sub(err);
+    if (!x) return ss_error_set(err, SS_ERR_INVALID, "x", "%s", "no state vector (NULL)");
     for (int i = 0; i < c->nstate; i++)
         if (!isfinite(x[i]))
             return ss_error_set(err, SS_ERR_INVALID, "state", "state component %d is not finite (%g)", i, x[i]);
@@ -188,7 +193,7 @@ ssStatus ss_adapter_core_set_state(ssAdapterCore *c, const double *x, void (*wri
         return ss_error_set(err, SS_ERR_INVALID, "state.quaternion", "the attitude quaternion has norm %g: expected a unit quaternion", qn);
     ssEngineBody eb;
     ss_frame_state_to_engine(&c->map, x, c->em->mass.com, &eb);
-    write(c->eng, &eb);
+    c->ops->write_body(c->eng, &eb);
     for (int i = 13; i < c->nstate; i++) c->x[i] = x[i];
     c->hist.have_prev = 0;
     return SS_OK;
@@ -196,6 +201,8 @@ ssStatus ss_adapter_core_set_state(ssAdapterCore *c, const double *x, void (*wri
 
 ssStatus ss_adapter_core_loads(ssAdapterCore *c, ssLoads *out, ssError *err)
 {
+    if (!c) return no_sub(err);
+    if (!out) return ss_error_set(err, SS_ERR_INVALID, "out", "%s", "no output (NULL)");
     double x[SS_MAX_STATE];
     ssStatus st = ss_adapter_core_state(c, x, err);
     if (st != SS_OK) return st;
@@ -206,6 +213,7 @@ double ss_adapter_core_time(const ssAdapterCore *c) { return c ? c->t : (double)
 
 ssStatus ss_adapter_core_set_time(ssAdapterCore *c, double t, ssError *err)
 {
+    if (!c) return no_sub(err);
     if (!isfinite(t)) return ss_error_set(err, SS_ERR_INVALID, "t", "time %g s: expected a finite time", t);
     c->t = t;
     return SS_OK;
@@ -213,6 +221,8 @@ ssStatus ss_adapter_core_set_time(ssAdapterCore *c, double t, ssError *err)
 
 ssStatus ss_adapter_core_set_mass(ssAdapterCore *c, const ssMassProps *mp, const double ma[6][6], ssError *err)
 {
+    if (!c) return no_sub(err);
+    if (!mp || !ma) return ss_error_set(err, SS_ERR_INVALID, mp ? "ma" : "mp", "%s", "NULL argument");
     double x[SS_MAX_STATE];
     ssStatus st = ss_adapter_core_state(c, x, err); /* a finite body first */
     if (st != SS_OK) return st;

@@ -206,7 +206,7 @@ static void add_wrench(void *eng, const double f[3], const double t[3])
     b->applyTorque(v3(t));
 }
 
-static const ssAdapterEngine BULLET_ENGINE = {"Bullet", read_body, push_mass, add_wrench, steady_now};
+static const ssAdapterEngine BULLET_ENGINE = {"Bullet", read_body, write_body, push_mass, add_wrench, steady_now};
 
 /* the dispatcher's call, every substep */
 static void sub_tick(void *self, double dt)
@@ -317,38 +317,6 @@ extern "C" void ss_bullet_sub_clear_error(ssBulletSub *s)
     }
 }
 
-extern "C" ssStatus ss_bullet_sub_state(const ssBulletSub *s, double x[SS_MAX_STATE], ssError *err)
-{
-    if (!s || !x) return ss_error_set(err, SS_ERR_INVALID, "sub", "NULL argument");
-    return ss_adapter_core_state(&s->core, x, err);
-}
-
-extern "C" ssStatus ss_bullet_sub_set_state(ssBulletSub *s, const double *x, ssError *err)
-{
-    if (!s || !x) return ss_error_set(err, SS_ERR_INVALID, "sub", "NULL argument");
-    return ss_adapter_core_set_state(&s->core, x, write_body, err);
-}
-
-extern "C" double ss_bullet_sub_time(const ssBulletSub *s) { return ss_adapter_core_time(s ? &s->core : nullptr); }
-
-extern "C" ssStatus ss_bullet_sub_set_time(ssBulletSub *s, double t, ssError *err)
-{
-    if (!s) return ss_error_set(err, SS_ERR_INVALID, "sub", "no sub (NULL)");
-    return ss_adapter_core_set_time(&s->core, t, err);
-}
-
-extern "C" ssStatus ss_bullet_sub_loads(ssBulletSub *s, ssLoads *out, ssError *err)
-{
-    if (!s || !out) return ss_error_set(err, SS_ERR_INVALID, "sub", "NULL argument");
-    return ss_adapter_core_loads(&s->core, out, err);
-}
-
-extern "C" ssStatus ss_bullet_sub_set_mass(ssBulletSub *s, const ssMassProps *mp, const double ma[6][6], ssError *err)
-{
-    if (!s || !mp || !ma) return ss_error_set(err, SS_ERR_INVALID, "sub", "NULL argument");
-    return ss_adapter_core_set_mass(&s->core, mp, ma, err);
-}
-
 extern "C" void ss_bullet_sub_reset_history(ssBulletSub *s)
 {
     if (s) s->core.hist.have_prev = 0;
@@ -402,7 +370,7 @@ extern "C" void ss_bullet_sub_stats(const ssBulletSub *s, ssBulletStats *o)
     ss_adapter_core_stats(&s->core, o);
 }
 
-extern "C" const ssAdapterCore *ss_bullet_sub_core(const ssBulletSub *s) { return s ? &s->core : nullptr; }
+extern "C" ssAdapterCore *ss_bullet_sub_core(ssBulletSub *s) { return s ? &s->core : nullptr; }
 
 extern "C" void ss_bullet_sub_contacts(const ssBulletSub *s, ssBulletContacts *o)
 {

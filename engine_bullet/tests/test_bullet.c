@@ -71,14 +71,10 @@ static ssStatus bt_frame(void *w, void *s, double dt, int n, ssError *err)
     return ss_bullet_sub_error(s, err);
 }
 
-static ssStatus bt_set_mass(void *s, const ssMassProps *mp, const double ma[6][6], ssError *e) { return ss_bullet_sub_set_mass(s, mp, ma, e); }
-
-static ssStatus bt_loads(void *s, ssLoads *L, ssError *err) { return ss_bullet_sub_loads(s, L, err); }
-
-static const ssAdapterCore *bt_core(const void *s) { return ss_bullet_sub_core(s); }
+static ssAdapterCore *bt_core(void *s) { return ss_bullet_sub_core(s); }
 
 static void added_mass_schemes(const ssModel *m, double ratio); /* below */
-static const MotionEngine BULLET_ENGINE = {"Bullet", bt_world_create, bt_world_destroy, bt_sub_create, bt_sub_destroy, bt_frame, bt_set_mass, bt_loads, bt_core, 1, added_mass_schemes};
+static const MotionEngine BULLET_ENGINE = {"Bullet", bt_world_create, bt_world_destroy, bt_sub_create, bt_sub_destroy, bt_frame, bt_core, 1, added_mass_schemes};
 
 /* the classic explicit scheme is refused by the start-up check */
 static void added_mass_schemes(const ssModel *m, double ratio)
@@ -138,7 +134,7 @@ static void test_substeps(void)
         double x[SS_MAX_STATE];
         q4.dz = 0;
         for (int k = 0; k < 3000 && k < ref.n; k++) {
-            ss_bullet_sub_state(s, x, &err);
+            ss_adapter_core_state(ss_bullet_sub_core(s), x, &err);
             q4.dz = fmax(q4.dz, fabs(x[2] - s4.samples.z[k]));
             for (int j = 0; j < 4; j++) frame(w, 0.25e-3, 1);
         }
@@ -178,11 +174,11 @@ static void test_mass_push(void)
     ssBulletSub *s = sub_or_die(w, m, &def);
     ssError err = {0};
     double x[SS_MAX_STATE];
-    ss_bullet_sub_state(s, x, &err);
+    ss_adapter_core_state(ss_bullet_sub_core(s), x, &err);
     motion_lively_state(x);
-    SS_CHECK_EQ_INT("set_state", SS_OK, ss_bullet_sub_set_state(s, x, &err));
+    SS_CHECK_EQ_INT("set_state", SS_OK, ss_adapter_core_set_state(ss_bullet_sub_core(s), x, &err));
     double x2[SS_MAX_STATE], dx = 0;
-    ss_bullet_sub_state(s, x2, &err);
+    ss_adapter_core_state(ss_bullet_sub_core(s), x2, &err);
     for (int i = 0; i < 13; i++) dx = fmax(dx, fabs(x2[i] - x[i]));
     SS_CHECK_NEAR("state round trip (set_state -> state)", 0.0, dx, 1e-12);
     /* 2 s of the blow; before each step push what the substep will push (same path), observe */
@@ -191,7 +187,7 @@ static void test_mass_push(void)
     const MotionProbe probe = {&BULLET_ENGINE, s, snap, snap_diff, &a, &b};
     for (int k = 0; k < 2000; k++) {
         ssLoads L;
-        ss_bullet_sub_loads(s, &L, &err);
+        ss_adapter_core_loads(ss_bullet_sub_core(s), &L, &err);
         double dp, dv;
         if (motion_probe_push(&probe, &L.mass, SS_CONST_M6(L.ma), &dp, &dv, &err) != SS_OK) {
             fprintf(stderr, "push: %s\n", err.message);
@@ -236,9 +232,9 @@ static void test_mass_push(void)
     /* invalid pushes: rejected, nothing changes */
     SS_CHECK_NEAR("rejected pushes leave the body alone", 0.0, motion_push_invalid(&probe, &mp, SS_CONST_M6(ma), &err), 0.0);
     double xb[SS_MAX_STATE];
-    ss_bullet_sub_state(s, xb, &err);
+    ss_adapter_core_state(ss_bullet_sub_core(s), xb, &err);
     xb[3] = xb[4] = xb[5] = xb[6] = 0.0;
-    SS_CHECK_EQ_INT("zero quaternion rejected", SS_ERR_INVALID, ss_bullet_sub_set_state(s, xb, &err));
+    SS_CHECK_EQ_INT("zero quaternion rejected", SS_ERR_INVALID, ss_adapter_core_set_state(ss_bullet_sub_core(s), xb, &err));
     ss_bullet_sub_destroy(s);
     ssBulletDef bd = def;
     bd.adapter.convex_sides = 3;
@@ -284,7 +280,7 @@ static void test_seabed_liftoff(void)
     ssBulletApplied ap;
     int asleep_ever = 0;
     for (int k = 0; k <= 20000; k++) {
-        ss_bullet_sub_state(s, x, &err);
+        ss_adapter_core_state(ss_bullet_sub_core(s), x, &err);
         ss_bullet_sub_applied(s, &ap);
         if (ap.activation_state == 2) asleep_ever = 1; /* ISLAND_SLEEPING */
         /* the lowest keel point (engine world z; z up): lift-off when the whole hull has left */
@@ -300,7 +296,7 @@ static void test_seabed_liftoff(void)
             vz_rest = fabs(x[9]);
             low_rest = low;
             ss_bullet_sub_contacts(s, &c_rest);
-            ss_bullet_sub_loads(s, &L_rest, &err);
+            ss_adapter_core_loads(ss_bullet_sub_core(s), &L_rest, &err);
         }
         if (k > 3900 && t_lift < 0 && low > low_rest + 0.001) t_lift = 1e-3 * k;
         if (k > 3900 && t_move < 0 && x[2] < z_rest - 0.001) t_move = 1e-3 * k;
@@ -378,10 +374,10 @@ static void test_dispatch_and_runner(void)
     ss_bullet_sub_destroy(s2);
     for (int k = 0; k < 3000; k++) frame(w, 1e-3, 4);
     double x[SS_MAX_STATE];
-    ss_bullet_sub_state(s, x, &err);
+    ss_adapter_core_state(ss_bullet_sub_core(s), x, &err);
     printf("dispatch: user pre-tick ran %.0f times over %.4f s (expected 24000, 6 s); second sub removed mid-run\n", acc[0], acc[1]);
     SS_CHECK_NEAR("user pre-tick runs every substep", 24000.0, acc[0], 0.0);
-    SS_CHECK_NEAR("the sub's clock", 6.0, ss_bullet_sub_time(s), 1e-9);
+    SS_CHECK_NEAR("the sub's clock", 6.0, ss_adapter_core_time(ss_bullet_sub_core(s)), 1e-9);
     SS_CHECK("runner steps", ok);
     const double *xr = ss_run_engine_state(r);
     ssLoads L;
@@ -424,7 +420,7 @@ static void test_runner_substeps(void)
             calls_ok &= ss_bullet_world_step(w, dt, 4, dt / 4, &taken, NULL) == SS_OK && taken == 4;
         }
         double x[SS_MAX_STATE], d_call = 0.0, d_one = 0.0;
-        ss_bullet_sub_state(s, x, &err);
+        ss_adapter_core_state(ss_bullet_sub_core(s), x, &err);
         const double *x4 = ss_run_engine_state(r4), *x1 = ss_run_engine_state(r1);
         for (int i = 0; i < ss_model_state_size(m); i++) {
             d_call = fmax(d_call, fabs(x4[i] - x[i]));

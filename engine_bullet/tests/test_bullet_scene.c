@@ -50,19 +50,19 @@ static void test_joint(void)
     SS_CHECK("constraint registered", ss_bullet_sub_attach_constraint(sub, c, anchor, &e) == SS_OK);
 
     ssLoads L;
-    ss_bullet_sub_loads(sub, &L, &e);
+    ss_adapter_core_loads(ss_bullet_sub_core(sub), &L, &e);
     ssMassProps mp = engine_test_com_move(&L);
     double before[3], after[3], j1[3], j2[3], j2_before[3];
     ss_bullet_sub_hull_point(sub, ae, before, pv);
     ss_bullet_world_joint_state(w, ij, NULL, j2_before, NULL, NULL);
-    SS_CHECK("mass push", ss_bullet_sub_set_mass(sub, &mp, SS_CONST_M6(L.ma), &e) == SS_OK);
+    SS_CHECK("mass push", ss_adapter_core_set_mass(ss_bullet_sub_core(sub), &mp, SS_CONST_M6(L.ma), &e) == SS_OK);
     ss_bullet_sub_hull_point(sub, ae, after, pv);
     ss_bullet_world_joint_state(w, ij, j1, j2, NULL, NULL);
     engine_test_joint_push("bullet", "pivot", dist3(before, after), dist3(j1, after), dist3(j2, j2_before));
 
     SS_CHECK("detach", ss_bullet_sub_detach_constraint(sub, c) == 1);
     mp.com[0] += 0.25;
-    ss_bullet_sub_set_mass(sub, &mp, SS_CONST_M6(L.ma), &e);
+    ss_adapter_core_set_mass(ss_bullet_sub_core(sub), &mp, SS_CONST_M6(L.ma), &e);
     ss_bullet_sub_hull_point(sub, ae, after, pv);
     ss_bullet_world_joint_state(w, ij, j1, NULL, NULL, NULL);
     printf("bullet joint NOT registered, 0.25 m COM move: pivot off the hull point by %.3g m\n", dist3(j1, after));

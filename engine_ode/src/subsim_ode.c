@@ -162,7 +162,7 @@ static void add_wrench(void *eng, const double f[3], const double t[3])
     dBodyAddTorque(b, t[0], t[1], t[2]);
 }
 
-static const ssAdapterEngine ODE_ENGINE = {"ODE", read_body, push_mass, add_wrench, wall_now};
+static const ssAdapterEngine ODE_ENGINE = {"ODE", read_body, write_body, push_mass, add_wrench, wall_now};
 
 /* ---- collision geometry -------------------------------------------------------------------- */
 
@@ -371,38 +371,6 @@ ssStatus ss_ode_sub_prestep(ssOdeSub *s, double dt, ssError *err)
     return ss_adapter_core_prestep(&s->core, dt, err);
 }
 
-ssStatus ss_ode_sub_state(const ssOdeSub *s, double x[SS_MAX_STATE], ssError *err)
-{
-    if (!s || !x) return ss_error_set(err, SS_ERR_INVALID, "sub", "NULL argument");
-    return ss_adapter_core_state(&s->core, x, err);
-}
-
-ssStatus ss_ode_sub_set_state(ssOdeSub *s, const double *x, ssError *err)
-{
-    if (!s || !x) return ss_error_set(err, SS_ERR_INVALID, "sub", "NULL argument");
-    return ss_adapter_core_set_state(&s->core, x, write_body, err);
-}
-
-double ss_ode_sub_time(const ssOdeSub *s) { return ss_adapter_core_time(s ? &s->core : NULL); }
-
-ssStatus ss_ode_sub_set_time(ssOdeSub *s, double t, ssError *err)
-{
-    if (!s) return ss_error_set(err, SS_ERR_INVALID, "sub", "no sub (NULL)");
-    return ss_adapter_core_set_time(&s->core, t, err);
-}
-
-ssStatus ss_ode_sub_loads(ssOdeSub *s, ssLoads *out, ssError *err)
-{
-    if (!s || !out) return ss_error_set(err, SS_ERR_INVALID, "sub", "NULL argument");
-    return ss_adapter_core_loads(&s->core, out, err);
-}
-
-ssStatus ss_ode_sub_set_mass(ssOdeSub *s, const ssMassProps *mp, const double ma[6][6], ssError *err)
-{
-    if (!s || !mp || !ma) return ss_error_set(err, SS_ERR_INVALID, "sub", "NULL argument");
-    return ss_adapter_core_set_mass(&s->core, mp, ma, err);
-}
-
 ssStatus ss_ode_sub_contact_surface(const ssOdeSub *s, double dt, int n, dSurfaceParameters *o, ssError *err)
 {
     if (!s || !o) return ss_error_set(err, SS_ERR_INVALID, "sub", "NULL argument");
@@ -498,7 +466,7 @@ void ss_ode_sub_stats(const ssOdeSub *s, ssOdeStats *o)
     ss_adapter_core_stats(&s->core, o);
 }
 
-const ssAdapterCore *ss_ode_sub_core(const ssOdeSub *s) { return s ? &s->core : NULL; }
+ssAdapterCore *ss_ode_sub_core(ssOdeSub *s) { return s ? &s->core : NULL; }
 
 double ss_ode_sub_spectral_radius(const ssOdeSub *s)
 {

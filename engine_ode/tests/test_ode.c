@@ -94,14 +94,10 @@ static ssStatus ode_frame(void *w, void *s, double dt, int n, ssError *err)
     return SS_OK;
 }
 
-static ssStatus ode_set_mass(void *s, const ssMassProps *mp, const double ma[6][6], ssError *e) { return ss_ode_sub_set_mass(s, mp, ma, e); }
-
-static ssStatus ode_loads(void *s, ssLoads *L, ssError *err) { return ss_ode_sub_loads(s, L, err); }
-
-static const ssAdapterCore *ode_core(const void *s) { return ss_ode_sub_core(s); }
+static ssAdapterCore *ode_core(void *s) { return ss_ode_sub_core(s); }
 
 static void added_mass_schemes(const ssModel *m, double ratio); /* below */
-static const MotionEngine ODE_ENGINE = {"ODE", ode_world_create, ode_world_destroy, ode_sub_create, ode_sub_destroy, ode_frame, ode_set_mass, ode_loads, ode_core, 0, added_mass_schemes};
+static const MotionEngine ODE_ENGINE = {"ODE", ode_world_create, ode_world_destroy, ode_sub_create, ode_sub_destroy, ode_frame, ode_core, 0, added_mass_schemes};
 
 /* ---- (b) mass-property pushes ---------------------------------------------------------------- */
 
@@ -158,9 +154,9 @@ static void test_mass_push(void)
     ssError err = {0};
     SS_CHECK_EQ_INT("hull, casing and sail geoms", 3, ss_ode_sub_geom_count(s));
     double x[SS_MAX_STATE];
-    ss_ode_sub_state(s, x, &err);
+    ss_adapter_core_state(ss_ode_sub_core(s), x, &err);
     motion_lively_state(x);
-    SS_CHECK_EQ_INT("set_state", SS_OK, ss_ode_sub_set_state(s, x, &err));
+    SS_CHECK_EQ_INT("set_state", SS_OK, ss_adapter_core_set_state(ss_ode_sub_core(s), x, &err));
     /* run 2 s of the blow: the model changes mass, tensor and COM every step */
     double worst_pos = 0, worst_vel = 0;
     Snapshot a, b;
@@ -222,9 +218,9 @@ static void test_mass_push(void)
     dBodySetLinearVel(body, v0[0], v0[1], v0[2]);
     SS_CHECK_EQ_INT("bad dt", SS_ERR_INVALID, ss_ode_sub_prestep(s, -1.0, &err));
     double xb[SS_MAX_STATE];
-    ss_ode_sub_state(s, xb, &err);
+    ss_adapter_core_state(ss_ode_sub_core(s), xb, &err);
     xb[3] = xb[4] = xb[5] = xb[6] = 0.0;
-    SS_CHECK_EQ_INT("zero quaternion rejected", SS_ERR_INVALID, ss_ode_sub_set_state(s, xb, &err));
+    SS_CHECK_EQ_INT("zero quaternion rejected", SS_ERR_INVALID, ss_adapter_core_set_state(ss_ode_sub_core(s), xb, &err));
     SS_CHECK_EQ_INT("recovers after rejected inputs", SS_OK, ss_ode_sub_prestep(s, 1e-3, &err));
     SS_CHECK("owns its geoms", ss_ode_sub_owns_geom(s, ss_ode_sub_geom(s, 1)) && dGeomGetData(ss_ode_sub_geom(s, 2)) == (void *)s);
     ss_ode_sub_destroy(s);
@@ -353,7 +349,7 @@ static void added_mass_schemes(const ssModel *m, double ratio)
             break;
         }
         dWorldStep(w.world, 1e-3);
-        ss_ode_sub_state(s, x, &err);
+        ss_adapter_core_state(ss_ode_sub_core(s), x, &err);
         if (!(fabs(x[9]) < 100.0)) {
             diverged_at = i;
             break;
@@ -391,7 +387,7 @@ static void test_runner(void)
         dWorldStep(w.world, 1e-3);
     }
     SS_CHECK("runner steps", step_ok);
-    ss_ode_sub_state(s, x, &err);
+    ss_adapter_core_state(ss_ode_sub_core(s), x, &err);
     const double *xr = ss_run_engine_state(r);
     for (int i = 0; i < n; i++) diff = fmax(diff, fabs(xr[i] - x[i]));
     ssLoads L;

@@ -48,14 +48,14 @@ static void test_joint(void)
 
     /* a large COM move through the adapter's push path: 0.25 m aft and 0.1 m down */
     ssLoads L;
-    ss_ode_sub_loads(sub, &L, &e);
+    ss_adapter_core_loads(ss_ode_sub_core(sub), &L, &e);
     ssMassProps mp = engine_test_com_move(&L);
     double before[3], a1[3], a2[3], after[3], a2_before[3];
     ss_ode_sub_hull_point(sub, anchor, before, NULL);
     dVector3 v;
     dJointGetBallAnchor2(j, v);
     for (int i = 0; i < 3; i++) a2_before[i] = v[i];
-    SS_CHECK("mass push", ss_ode_sub_set_mass(sub, &mp, SS_CONST_M6(L.ma), &e) == SS_OK);
+    SS_CHECK("mass push", ss_adapter_core_set_mass(ss_ode_sub_core(sub), &mp, SS_CONST_M6(L.ma), &e) == SS_OK);
     ss_ode_sub_hull_point(sub, anchor, after, NULL);
     dJointGetBallAnchor(j, v);
     for (int i = 0; i < 3; i++) a1[i] = v[i];
@@ -66,7 +66,7 @@ static void test_joint(void)
     /* control: without the registration the anchor would be off by the COM move */
     SS_CHECK("detach", ss_ode_sub_detach_joint(sub, j) == 1);
     mp.com[0] += 0.25;
-    ss_ode_sub_set_mass(sub, &mp, SS_CONST_M6(L.ma), &e);
+    ss_adapter_core_set_mass(ss_ode_sub_core(sub), &mp, SS_CONST_M6(L.ma), &e);
     ss_ode_sub_hull_point(sub, anchor, after, NULL);
     dJointGetBallAnchor(j, v);
     for (int i = 0; i < 3; i++) a1[i] = v[i];

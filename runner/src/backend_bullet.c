@@ -118,8 +118,8 @@ static void *create(const ssModel *model, const ssRunEngineOptions *o, ssError *
     ssStatus st = SS_OK;
     for (int k = 0; k < r->n_copies && st == SS_OK; k++) {
         r->sub[k] = ss_bullet_sub_create(ss_bullet_world_handle(r->world), model, &def, err);
-        st = r->sub[k] ? ss_bullet_sub_state(r->sub[k], r->x[k], err) : SS_ERR_INVALID;
-        if (st == SS_OK && ss_run_copy_place(o, k, r->x[k])) st = ss_bullet_sub_set_state(r->sub[k], r->x[k], err);
+        st = r->sub[k] ? ss_adapter_core_state(ss_bullet_sub_core(r->sub[k]), r->x[k], err) : SS_ERR_INVALID;
+        if (st == SS_OK && ss_run_copy_place(o, k, r->x[k])) st = ss_adapter_core_set_state(ss_bullet_sub_core(r->sub[k]), r->x[k], err);
     }
     if (st == SS_OK) st = setup_obstacles(r, &def, err);
     for (int k = 0; k < r->n_copies && st == SS_OK; k++) {
@@ -165,7 +165,7 @@ static ssStatus step(void *self, double dt, ssError *err)
     ssStatus st = SS_OK;
     for (int k = 0; k < r->n_copies && st == SS_OK; k++)
         if (r->scene[k]) st = bullet_scene_after_step(r->scene[k], dt, err);
-    for (int k = 0; k < r->n_copies && st == SS_OK; k++) st = ss_bullet_sub_state(r->sub[k], r->x[k], err);
+    for (int k = 0; k < r->n_copies && st == SS_OK; k++) st = ss_adapter_core_state(ss_bullet_sub_core(r->sub[k]), r->x[k], err);
     return st;
 }
 
@@ -178,12 +178,12 @@ static void adapter_stats(const void *self, int copy, ssAdapterStats *out)
     ss_bullet_sub_stats(((const BulletBackend *)self)->sub[copy], out);
 }
 
-static double time_of(const void *self) { return ss_bullet_sub_time(((const BulletBackend *)self)->sub[0]); }
+static double time_of(const void *self) { return ss_adapter_core_time(ss_bullet_sub_core(((const BulletBackend *)self)->sub[0])); }
 static const double *state_of(const void *self) { return ((const BulletBackend *)self)->x[0]; }
 static const double *copy_state(const void *self, int k) { return ((const BulletBackend *)self)->x[k]; }
 static ssStatus loads(void *self, ssLoads *out, ssError *err)
 {
-    return ss_bullet_sub_loads(((BulletBackend *)self)->sub[0], out, err);
+    return ss_adapter_core_loads(ss_bullet_sub_core(((BulletBackend *)self)->sub[0]), out, err);
 }
 
 /* inside stepSimulation: the floaters (their own clock) and the subs (the adapter's); the rest

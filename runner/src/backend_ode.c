@@ -192,8 +192,8 @@ static void *create(const ssModel *model, const ssRunEngineOptions *o, ssError *
     ssStatus st = SS_OK;
     for (int k = 0; k < r->n_copies && st == SS_OK; k++) {
         r->sub[k] = ss_ode_sub_create(r->world, r->space, model, &def, err);
-        st = r->sub[k] ? ss_ode_sub_state(r->sub[k], r->x[k], err) : SS_ERR_INVALID;
-        if (st == SS_OK && ss_run_copy_place(o, k, r->x[k])) st = ss_ode_sub_set_state(r->sub[k], r->x[k], err);
+        st = r->sub[k] ? ss_adapter_core_state(ss_ode_sub_core(r->sub[k]), r->x[k], err) : SS_ERR_INVALID;
+        if (st == SS_OK && ss_run_copy_place(o, k, r->x[k])) st = ss_adapter_core_set_state(ss_ode_sub_core(r->sub[k]), r->x[k], err);
     }
     if (st == SS_OK) st = setup_obstacles(r, sc, &def, err);
     for (int k = 0; k < r->n_copies && st == SS_OK; k++) {
@@ -256,7 +256,7 @@ static ssStatus step(void *self, double dt, ssError *err)
     for (int k = 0; k < r->n_copies; k++)
         if (r->scene[k]) ode_scene_after_step(r->scene[k], dt);
     phase_lap(r, &t0, &r->phases.solver_s);
-    for (int k = 0; k < r->n_copies && st == SS_OK; k++) st = ss_ode_sub_state(r->sub[k], r->x[k], err);
+    for (int k = 0; k < r->n_copies && st == SS_OK; k++) st = ss_adapter_core_state(ss_ode_sub_core(r->sub[k]), r->x[k], err);
     return st;
 }
 
@@ -269,11 +269,11 @@ static void adapter_stats(const void *self, int copy, ssAdapterStats *out)
     ss_ode_sub_stats(((const OdeBackend *)self)->sub[copy], out);
 }
 
-static double time_of(const void *self) { return ss_ode_sub_time(((const OdeBackend *)self)->sub[0]); }
+static double time_of(const void *self) { return ss_adapter_core_time(ss_ode_sub_core(((const OdeBackend *)self)->sub[0])); }
 static const double *state_of(const void *self) { return ((const OdeBackend *)self)->x[0]; }
 static const double *copy_state(const void *self, int k) { return ((const OdeBackend *)self)->x[k]; }
 static void phase_times(const void *self, ssRunPhaseTimes *out) { *out = ((const OdeBackend *)self)->phases; }
-static ssStatus loads(void *self, ssLoads *out, ssError *err) { return ss_ode_sub_loads(((OdeBackend *)self)->sub[0], out, err); }
+static ssStatus loads(void *self, ssLoads *out, ssError *err) { return ss_adapter_core_loads(ss_ode_sub_core(((OdeBackend *)self)->sub[0]), out, err); }
 
 static int scene(const void *self, int copy, ssSceneStats *out)
 {

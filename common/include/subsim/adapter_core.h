@@ -80,6 +80,8 @@ typedef struct ssAdapterEngine {
     const char *name;  /**< "ODE", "Bullet": for messages */
     /** The engine body with its reference point at the current COM, engine world. */
     void (*read_body)(void *eng, ssEngineBody *eb);
+    /** Puts the engine body at eb (reference point at the current COM), velocities included. */
+    void (*write_body)(void *eng, const ssEngineBody *eb);
     /** Moves the engine body from `cur` (what it holds; cur->valid 0 before the first push) to
      *  `next` (a fresh target): COM move with the velocity correction, shapes re-offset, mass
      *  and tensor set, joints re-anchored. in_step: called from the prestep (Bullet: inside its
@@ -152,19 +154,20 @@ void ss_adapter_core_initial_body(ssAdapterCore *c, ssEngineBody *eb);
 ssStatus ss_adapter_core_push_mass(ssAdapterCore *c, const ssMassProps *mp, const double ma[6][6],
                                    int in_step, ssError *err);
 /* ---- the sub API every adapter has ----------------------------------------------------------
- * ss_ode_sub_state / ss_bullet_sub_state, ..._set_state, ..._time, ..._set_time, ..._loads and
- * ..._set_mass are these functions on the sub's core (after a NULL check: SS_ERR_INVALID naming
- * "sub"); their meaning is documented here, once. */
+ * One API for every engine's sub, on its core (ss_ode_sub_core(sub), ss_bullet_sub_core(sub)):
+ *     ss_adapter_core_state(ss_ode_sub_core(sub), x, &err);
+ * Code written against these functions runs unchanged on either engine. A NULL core is
+ * SS_ERR_INVALID naming "sub" (NaN from ss_adapter_core_time), a NULL pointer argument
+ * SS_ERR_INVALID naming it. */
 
 /** sim.h's state vector (ss_model_state_size entries, at most SS_MAX_STATE) from the engine body
  *  now: position of O (NED), quaternion FRD->NED, nu about O; the propeller integral and the
  *  blow states from the core. SS_ERR_NUMERIC naming the non-finite body field and the clock. */
 ssStatus ss_adapter_core_state(const ssAdapterCore *c, double x[SS_MAX_STATE], ssError *err);
-/** Puts the engine body (through `write`) and the extra states at x (validated: finite, unit-ish
- *  quaternion: SS_ERR_INVALID), keeping the current mass properties, and restarts the
- *  acceleration history. */
-ssStatus ss_adapter_core_set_state(ssAdapterCore *c, const double *x,
-                                   void (*write)(void *eng, const ssEngineBody *eb), ssError *err);
+/** Puts the engine body (through ops->write_body) and the extra states at x (validated: finite,
+ *  unit-ish quaternion: SS_ERR_INVALID), keeping the current mass properties, and restarts the
+ *  acceleration history (call it after teleporting the body). */
+ssStatus ss_adapter_core_set_state(ssAdapterCore *c, const double *x, ssError *err);
 /** The clock: the time of the next prestep (ODE) or substep (Bullet), s (t0 + the dts so far).
  *  NaN for a NULL core. */
 double ss_adapter_core_time(const ssAdapterCore *c);

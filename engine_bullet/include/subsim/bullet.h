@@ -8,7 +8,7 @@
  *     ssModel *model = ss_model_create(&scenario, &err);
  *     ssBulletDef def = ss_default_bullet_def();                      (z up, sea at z = 0)
  *     ssBulletSub *sub = ss_bullet_sub_create(ss_bullet_world_handle(bw), model, &def, &err);
- *     for (;;) { ss_bullet_world_step(bw, dt, max_substeps, fixed_dt, NULL, &err);  ss_bullet_sub_state(...); }
+ *     for (;;) { ss_bullet_world_step(bw, dt, max_substeps, fixed_dt, NULL, &err);  ss_adapter_core_state(ss_bullet_sub_core(...)); }
  *     ss_bullet_sub_destroy(sub);  ss_bullet_world_destroy(bw);  ss_model_destroy(model);
  *
  * Every internal substep (Bullet's pre-tick callback; stepSimulation applies gravity once per
@@ -145,21 +145,6 @@ ssStatus ss_bullet_sub_error(const ssBulletSub *sub, ssError *err);
  *  again from the next substep. NULL: no-op. */
 void ss_bullet_sub_clear_error(ssBulletSub *sub);
 
-/* The sub API every adapter has, on this sub's core: meanings in subsim/adapter_core.h ("the sub
- * API every adapter has"); a NULL sub or pointer argument is SS_ERR_INVALID naming "sub". */
-/** ss_adapter_core_state: sim.h's state vector from the body now. */
-ssStatus ss_bullet_sub_state(const ssBulletSub *sub, double x[SS_MAX_STATE], ssError *err);
-/** ss_adapter_core_set_state: the body (and the sub's extra states) at x. */
-ssStatus ss_bullet_sub_set_state(ssBulletSub *sub, const double *x, ssError *err);
-/** ss_adapter_core_time: the time of the next substep, s (NaN for a NULL sub). */
-double ss_bullet_sub_time(const ssBulletSub *sub);
-/** ss_adapter_core_set_time: sets the sub's clock, s. */
-ssStatus ss_bullet_sub_set_time(ssBulletSub *sub, double t, ssError *err);
-/** ss_adapter_core_loads: the load path at the body state and clock now. */
-ssStatus ss_bullet_sub_loads(ssBulletSub *sub, ssLoads *out, ssError *err);
-/** ss_adapter_core_set_mass: pushes mp and ma into the body (compound re-offset, setMassProps). */
-ssStatus ss_bullet_sub_set_mass(ssBulletSub *sub, const ssMassProps *mp, const double ma[6][6],
-                                ssError *err);
 /** Forgets the previous-substep acceleration (call after teleporting the body yourself). */
 void ss_bullet_sub_reset_history(ssBulletSub *sub);
 /** The btRigidBody* of the hull (its user pointer is the sub). */
@@ -217,11 +202,10 @@ void ss_bullet_sub_applied(const ssBulletSub *sub, ssBulletApplied *out);
 typedef ssAdapterStats ssBulletStats;
 /** Copies the sub's counters into out. */
 void ss_bullet_sub_stats(const ssBulletSub *sub, ssBulletStats *out);
-/** The sub's adapter core (subsim/adapter_core.h), read-only: the engine-neutral part every
- *  adapter shares (clock, settings, frame map, last loads, the engine mass in the body,
- *  counters), for code written once for every engine (ss_adapter_core_state,
- *  ss_adapter_core_stats, the fields). NULL for a NULL sub; valid until ss_bullet_sub_destroy. */
-const ssAdapterCore *ss_bullet_sub_core(const ssBulletSub *sub);
+/** The sub's adapter core: the sub API every adapter has (state, set_state, time, set_time,
+ *  loads, set_mass: subsim/adapter_core.h, e.g. ss_adapter_core_state(ss_bullet_sub_core(sub), x,
+ *  &err)). NULL for a NULL sub; valid until ss_bullet_sub_destroy. */
+ssAdapterCore *ss_bullet_sub_core(ssBulletSub *sub);
 
 /* ---- more world-helper bodies (scenes) ------------------------------------------------------ */
 

@@ -14,7 +14,7 @@
  *     for (;;) {
  *         if (ss_ode_sub_prestep(sub, dt, &err) != SS_OK) break;   (loads + mass push)
  *         dSpaceCollide(space, ...);  dWorldStep(world, dt);  dJointGroupEmpty(contacts);
- *         ss_ode_sub_state(sub, x, &err);                            (sim.h's state layout)
+ *         ss_adapter_core_state(ss_ode_sub_core(sub), x, &err);                            (sim.h's state layout)
  *     }
  *     ss_ode_sub_destroy(sub);  ss_model_destroy(model);  dSpaceDestroy(space); ...
  *
@@ -132,22 +132,6 @@ void ss_ode_sub_destroy(ssOdeSub *sub);
  *          On an error no force has been added for this step and the clock has not advanced. */
 ssStatus ss_ode_sub_prestep(ssOdeSub *sub, double dt, ssError *err);
 
-/* The sub API every adapter has, on this sub's core: meanings in subsim/adapter_core.h ("the sub
- * API every adapter has"); a NULL sub or pointer argument is SS_ERR_INVALID naming "sub". */
-/** ss_adapter_core_state: sim.h's state vector from the body now. */
-ssStatus ss_ode_sub_state(const ssOdeSub *sub, double x[SS_MAX_STATE], ssError *err);
-/** ss_adapter_core_set_state: the body (and the sub's extra states) at x. */
-ssStatus ss_ode_sub_set_state(ssOdeSub *sub, const double *x, ssError *err);
-/** ss_adapter_core_time: the time of the next prestep, s (NaN for a NULL sub). */
-double ss_ode_sub_time(const ssOdeSub *sub);
-/** ss_adapter_core_set_time: sets the sub's clock, s. */
-ssStatus ss_ode_sub_set_time(ssOdeSub *sub, double t, ssError *err);
-/** ss_adapter_core_loads: the load path at the body state and clock now. */
-ssStatus ss_ode_sub_loads(ssOdeSub *sub, ssLoads *out, ssError *err);
-/** ss_adapter_core_set_mass: pushes mp and ma into the body (geoms re-offset, dBodySetMass). */
-ssStatus ss_ode_sub_set_mass(ssOdeSub *sub, const ssMassProps *mp, const double ma[6][6],
-                             ssError *err);
-
 /** Contact surface parameters for a geom pair with n_contacts contact points between this hull
  *  and a static obstacle at step dt (see ssOdeDef): mode dContactSoftERP | dContactSoftCFM |
  *  dContactApprox1, mu, soft_erp, soft_cfm from the hull's current engine mass. n_contacts >= 1,
@@ -218,11 +202,10 @@ void ss_ode_sub_applied(const ssOdeSub *sub, ssOdeApplied *out);
 typedef ssAdapterStats ssOdeStats;
 /** Copies the sub's counters into out. */
 void ss_ode_sub_stats(const ssOdeSub *sub, ssOdeStats *out);
-/** The sub's adapter core (subsim/adapter_core.h), read-only: the engine-neutral part every
- *  adapter shares (clock, settings, frame map, last loads, the engine mass in the body,
- *  counters), for code written once for every engine (ss_adapter_core_state,
- *  ss_adapter_core_stats, the fields). NULL for a NULL sub; valid until ss_ode_sub_destroy. */
-const ssAdapterCore *ss_ode_sub_core(const ssOdeSub *sub);
+/** The sub's adapter core: the sub API every adapter has (state, set_state, time, set_time,
+ *  loads, set_mass: subsim/adapter_core.h, e.g. ss_adapter_core_state(ss_ode_sub_core(sub), x,
+ *  &err)). NULL for a NULL sub; valid until ss_ode_sub_destroy. */
+ssAdapterCore *ss_ode_sub_core(ssOdeSub *sub);
 
 /** rho(M_E^-1 M_res) of the split now in the body. */
 double ss_ode_sub_spectral_radius(const ssOdeSub *sub);

@@ -27,14 +27,14 @@ int main(void)
     }
     double x[SS_MAX_STATE];
     double z0 = 0.0;
-    if (ok && ss_bullet_sub_state(sub, x, &err) == SS_OK) z0 = x[2];
+    if (ok && ss_adapter_core_state(ss_bullet_sub_core(sub), x, &err) == SS_OK) z0 = x[2];
     for (int i = 1; i <= 200 && ok; i++) {
         ss_bullet_world_step(bw, dt, 1, dt, NULL, &err);
-        if (ss_bullet_sub_error(sub, &err) != SS_OK || ss_bullet_sub_state(sub, x, &err) != SS_OK) {
+        if (ss_bullet_sub_error(sub, &err) != SS_OK || ss_adapter_core_state(ss_bullet_sub_core(sub), x, &err) != SS_OK) {
             fprintf(stderr, "consumer_bullet: step %d: %s\n", i, err.message);
             ok = 0;
         } else if (i % 50 == 0) {
-            printf("t = %.3f s  depth = %.6f m\n", ss_bullet_sub_time(sub), x[2]);
+            printf("t = %.3f s  depth = %.6f m\n", ss_adapter_core_time(ss_bullet_sub_core(sub)), x[2]);
         }
     }
     if (ok && !(isfinite(x[2]) && fabs(x[2] - z0) < 0.1)) {

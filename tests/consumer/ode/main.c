@@ -27,7 +27,7 @@ int main(void)
     }
     double x[SS_MAX_STATE];
     double z0 = 0.0;
-    if (ok && ss_ode_sub_state(sub, x, &err) == SS_OK) z0 = x[2];
+    if (ok && ss_adapter_core_state(ss_ode_sub_core(sub), x, &err) == SS_OK) z0 = x[2];
     for (int i = 1; i <= 200 && ok; i++) {
         if (ss_ode_sub_prestep(sub, dt, &err) != SS_OK) {
             fprintf(stderr, "consumer_ode: prestep %d: %s\n", i, err.message);
@@ -35,11 +35,11 @@ int main(void)
             break;
         }
         dWorldStep(world, dt);
-        if (ss_ode_sub_state(sub, x, &err) != SS_OK) {
+        if (ss_adapter_core_state(ss_ode_sub_core(sub), x, &err) != SS_OK) {
             fprintf(stderr, "consumer_ode: state %d: %s\n", i, err.message);
             ok = 0;
         } else if (i % 50 == 0) {
-            printf("t = %.3f s  depth = %.6f m\n", ss_ode_sub_time(sub), x[2]);
+            printf("t = %.3f s  depth = %.6f m\n", ss_adapter_core_time(ss_ode_sub_core(sub)), x[2]);
         }
     }
     if (ok && !(isfinite(x[2]) && fabs(x[2] - z0) < 0.1)) {
