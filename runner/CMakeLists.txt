@@ -2,7 +2,7 @@
 # engine's world, the one step loop with observers, and a scenario to a results directory.
 # Below the CLI: used by apps/, bench/ and the tests; it never includes or links apps/.
 pkg_check_modules(JANSSON REQUIRED IMPORTED_TARGET jansson)
-set(_runner_sources src/engine.c src/loop.c src/run.c src/obstacles.c src/scene_stats.c src/view.c src/backend_ref.c)
+set(_runner_sources src/engine.c src/loop.c src/run.c src/obstacles.c src/scene_plan.c src/scene_stats.c src/view.c src/backend_ref.c)
 if(TARGET subsim::ode)
   list(APPEND _runner_sources src/backend_ode.c src/scene_ode.c)
 endif()

@@ -9,6 +9,7 @@
  * after the fact. */
 #include "scene_bullet.h"
 #include "obstacles.h"
+#include "scene_plan.h"
 #include "scene_stats.h"
 
 #include <math.h>
@@ -25,28 +26,17 @@ struct BulletScene {
     ssBulletWorld *w;
     ssBulletSub *sub;
     const ssScenario *sc;
-    ssFrameMap map;
-    double up[3], g;
+    RunScenePlan plan;        /* the scene's bodies in this world (scene_plan.h) */
     int n;
     BFloe floe[SS_MAX_FLOES];
     int has_buoy, joint;
     void *buoy;
     ssBulletFloater *buoy_fl;
-    double hull_point_b[3];   /* the tether's hull point, engine hull axes */
     ssSceneStats st;
 };
 
 static double dot3(const double *a, const double *b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
 
-
-static void tune(ssFloaterDef *d, const ssScenario *sc, int grid)
-{
-    d->grid[0] = d->grid[1] = d->grid[2] = grid;
-    d->water_density = sc->env.water_density;
-    d->gravity = sc->env.gravity;
-    d->sea_z = sc->env.sea_level_z;
-    memcpy(d->current, sc->env.current, sizeof d->current);
-}
 
 void bullet_scene_destroy(BulletScene *s)
 {
@@ -60,6 +50,18 @@ void bullet_scene_destroy(BulletScene *s)
     free(s);
 }
 
+/* a world-helper body's floater: its shape from the body, the plan's tuning */
+static ssBulletFloater *floater_of(void *world, void *body, const ssFloaterDef *tuning, const ssWorldFrame *frame,
+                                   ssStatus *st, ssError *err)
+{
+    ssFloaterDef d;
+    if ((*st = ss_bullet_floater_def_from_body(body, &d, err)) != SS_OK) return NULL;
+    run_plan_tune(&d, tuning);
+    ssBulletFloater *fl = ss_bullet_floater_create(world, body, &d, frame, err);
+    if (!fl) *st = err ? err->status : SS_ERR_INVALID;
+    return fl;
+}
+
 ssStatus bullet_scene_create(ssBulletWorld *w, ssBulletSub *sub, const ssScenario *sc, const ssWorldFrame *frame,
                              const double *offset_ned, BulletScene **out, ssError *err)
 {
@@ -70,70 +72,43 @@ ssStatus bullet_scene_create(ssBulletWorld *w, ssBulletSub *sub, const ssScenari
     s->w = w;
     s->sub = sub;
     s->sc = sc;
-    s->g = sc->env.gravity;
-    ssStatus st = ss_frame_map_init(&s->map, frame, sc->env.sea_level_z, err);
+    ssFrameMap map;
+    ssStatus st = ss_frame_map_init(&map, frame, sc->env.sea_level_z, err);
     if (st != SS_OK) goto fail;
-    const double down_ned[3] = {0, 0, -1};
-    ss_frame_vec_from_ned(&s->map, down_ned, s->up);
-    const double gvec[3] = {-s->g * s->up[0], -s->g * s->up[1], -s->g * s->up[2]};
+    run_scene_plan(&s->plan, sc, &map, offset_ned);
+    const RunScenePlan *p = &s->plan;
     void *world = ss_bullet_world_handle(w);
-    const ssFloesDef *fd = &sc->scene.floes;
-    for (int i = 0; i < fd->count; i++) {
+    for (int i = 0; i < p->n_floes; i++) {
         BFloe *f = &s->floe[i];
-        double c[3], ce[3], half[3];
-        for (int k = 0; k < 3; k++) c[k] = fd->first[k] + i * fd->spacing[k];
-        if (offset_ned)
-            for (int k = 0; k < 3; k++) c[k] += offset_ned[k];
-        if (fd->afloat) c[2] = sc->env.sea_level_z + (fd->density / sc->env.water_density - 0.5) * fd->size[2];
-        ss_frame_pos_from_ned(&s->map, c, ce);
-        for (int j = 0; j < 3; j++) {
-            f->rf.L[j] = 0.0;
-            for (int k = 0; k < 3; k++) f->rf.L[j] += fabs(s->map.C[k][j]) * fd->size[k];
-            half[j] = 0.5 * f->rf.L[j];
-        }
-        f->rf.mass = fd->density * fd->size[0] * fd->size[1] * fd->size[2];
+        const RunPlanFloe *pf = &p->floe[i];
+        memcpy(f->rf.L, pf->L, sizeof f->rf.L);
+        f->rf.mass = pf->mass;
         for (int j = 0; j < 3; j++) f->rf.I[j] = f->rf.mass / 12.0 * (f->rf.L[(j + 1) % 3] * f->rf.L[(j + 1) % 3] + f->rf.L[(j + 2) % 3] * f->rf.L[(j + 2) % 3]);
         int idx = -1;
-        if ((st = ss_bullet_world_add_box(w, half, f->rf.mass, ce, &idx, err)) != SS_OK) goto fail;
+        if ((st = ss_bullet_world_add_box(w, pf->half, pf->mass, pf->center, &idx, err)) != SS_OK) goto fail;
         f->body = ss_bullet_world_body(w, idx);
-        if ((st = ss_bullet_body_set_gravity(f->body, gvec, err)) != SS_OK) goto fail;
-        ssFloaterDef d;
-        if ((st = ss_bullet_floater_def_from_body(f->body, &d, err)) != SS_OK) goto fail;
-        tune(&d, sc, fd->grid);
-        d.drag_cd = fd->drag_cd;
-        d.linear_damping = fd->linear_damping;
-        d.angular_damping = fd->angular_damping;
-        f->fl = ss_bullet_floater_create(world, f->body, &d, frame, err);
+        if ((st = ss_bullet_body_set_gravity(f->body, p->gvec, err)) != SS_OK) goto fail;
+        f->fl = floater_of(world, f->body, &pf->def, frame, &st, err);
         s->n = i + 1;
-        if (!f->fl) {
-            st = err ? err->status : SS_ERR_INVALID;
-            goto fail;
-        }
+        if (!f->fl) goto fail;
         ssFloaterPose ps;
         ss_bullet_floater_pose(f->fl, &ps, NULL);
-        run_floe_start(&f->rf, &ps, s->g);
+        run_floe_start(&f->rf, &ps, p->g);
     }
-    const ssBuoyDef *bd = &sc->scene.buoy;
-    if (bd->enabled) {
+    const RunPlanBuoy *pb = &p->buoy;
+    if (pb->enabled) {
         double hp[3], hv[3], bp[3];
-        ss_frame_vec_from_ned(&s->map, bd->hull_point, s->hull_point_b);
-        ss_bullet_sub_hull_point(sub, s->hull_point_b, hp, hv);
-        for (int k = 0; k < 3; k++) bp[k] = hp[k] + bd->tether_length * s->up[k];
+        ss_bullet_sub_hull_point(sub, pb->hull_point_e, hp, hv);
+        for (int k = 0; k < 3; k++) bp[k] = hp[k] + pb->tether[k];
         int idx = -1;
-        if ((st = ss_bullet_world_add_sphere(w, bd->radius, bd->mass, bp, &idx, err)) != SS_OK) goto fail;
+        if ((st = ss_bullet_world_add_sphere(w, pb->radius, pb->mass, bp, &idx, err)) != SS_OK) goto fail;
         s->buoy = ss_bullet_world_body(w, idx);
-        if ((st = ss_bullet_body_set_gravity(s->buoy, gvec, err)) != SS_OK) goto fail;
-        ssFloaterDef d;
-        if ((st = ss_bullet_floater_def_from_body(s->buoy, &d, err)) != SS_OK) goto fail;
-        tune(&d, sc, bd->grid);
-        s->buoy_fl = ss_bullet_floater_create(world, s->buoy, &d, frame, err);
-        if (!s->buoy_fl) {
-            st = err ? err->status : SS_ERR_INVALID;
-            goto fail;
-        }
+        if ((st = ss_bullet_body_set_gravity(s->buoy, p->gvec, err)) != SS_OK) goto fail;
+        s->buoy_fl = floater_of(world, s->buoy, &pb->def, frame, &st, err);
+        if (!s->buoy_fl) goto fail;
         if ((st = ss_bullet_world_add_ball_joint(w, ss_bullet_sub_body(sub), s->buoy, hp, &s->joint, err)) != SS_OK) goto fail;
         s->has_buoy = 1;
-        if ((st = ss_bullet_sub_attach_constraint(sub, ss_bullet_world_joint(w, s->joint), bd->hull_point, err)) != SS_OK) goto fail;
+        if ((st = ss_bullet_sub_attach_constraint(sub, ss_bullet_world_joint(w, s->joint), pb->hull_point, err)) != SS_OK) goto fail;
     }
     s->st.n_floes = s->n;
     s->st.has_buoy = s->has_buoy;
@@ -156,13 +131,13 @@ ssStatus bullet_scene_after_step(BulletScene *s, double dt, ssError *err)
         ssFloaterPose ps;
         ss_bullet_floater_last(f->fl, &L);
         if (ss_bullet_floater_pose(f->fl, &ps, NULL) != SS_OK) run_floe_lost(&f->rf);
-        else gain += run_floe_after_step(&f->rf, &ps, &L, s->g, s->sc->env.sea_level_z, dt);
+        else gain += run_floe_after_step(&f->rf, &ps, &L, s->plan.g, s->sc->env.sea_level_z, dt);
     }
     s->st.floes_energy_gain_max = fmax(s->st.floes_energy_gain_max, gain);
     s->st.energy_excess_max = NAN; /* needs the hull's work, not measured in Bullet */
     double hp[3], hv[3], o[3], vo[3];
     const double zero[3] = {0, 0, 0};
-    ss_bullet_sub_hull_point(s->sub, s->hull_point_b, hp, hv);
+    ss_bullet_sub_hull_point(s->sub, s->plan.buoy.hull_point_e, hp, hv);
     ss_bullet_sub_hull_point(s->sub, zero, o, vo); /* O */
     s->st.hull_max_speed = fmax(s->st.hull_max_speed, sqrt(dot3(vo, vo)));
     if (s->has_buoy) {

@@ -13,6 +13,7 @@
  * integral of F.v + T.w on the floes). */
 #include "scene_ode.h"
 #include "obstacles.h"
+#include "scene_plan.h"
 #include "scene_stats.h"
 
 #include <math.h>
@@ -37,8 +38,7 @@ struct OdeScene {
     ssOdeSub *const *subs;        /* every copy's: the hulls the bodies may meet */
     int n_subs;
     const ssScenario *sc;
-    ssFrameMap map;
-    double up[3], g;
+    RunScenePlan plan;            /* the scene's bodies in this world (scene_plan.h) */
     ssOdeDef def;
     int n;
     Floe floe[SS_MAX_FLOES];
@@ -49,7 +49,6 @@ struct OdeScene {
     ssOdeFloater *buoy_fl;
     dJointID joint;
     dJointFeedback joint_fb;
-    double buoy_mass;
     /* contacts with scene bodies */
     dJointGroupID contacts;
     dJointFeedback fb[SCENE_MAX_JOINTS];
@@ -73,18 +72,6 @@ static int floe_of_geom(const OdeScene *s, dGeomID g)
     return -1;
 }
 
-
-
-static ssFloaterDef floater_def(const ssScenario *sc, int grid)
-{
-    ssFloaterDef d = ss_default_floater_def();
-    d.grid[0] = d.grid[1] = d.grid[2] = grid;
-    d.water_density = sc->env.water_density;
-    d.gravity = sc->env.gravity;
-    d.sea_z = sc->env.sea_level_z;
-    memcpy(d.current, sc->env.current, sizeof d.current);
-    return d;
-}
 
 void ode_scene_destroy(OdeScene *s)
 {
@@ -120,42 +107,27 @@ ssStatus ode_scene_create(dWorldID world, dSpaceID space, const OdeSceneCopy *cp
     s->n_subs = cp->n_subs;
     s->sc = sc;
     s->def = ss_default_ode_def();
-    s->g = sc->env.gravity;
-    ssStatus st = ss_frame_map_init(&s->map, frame, sc->env.sea_level_z, err);
+    ssFrameMap map;
+    ssStatus st = ss_frame_map_init(&map, frame, sc->env.sea_level_z, err);
     if (st != SS_OK) goto fail;
-    const double down_ned[3] = {0, 0, -1};
-    ss_frame_vec_from_ned(&s->map, down_ned, s->up);
+    run_scene_plan(&s->plan, sc, &map, cp->offset);
+    const RunScenePlan *p = &s->plan;
     s->contacts = dJointGroupCreate(0);
-    /* floes */
-    const ssFloesDef *fd = &sc->scene.floes;
-    for (int i = 0; i < fd->count; i++) {
+    for (int i = 0; i < p->n_floes; i++) {
         Floe *f = &s->floe[i];
-        double c[3], ce[3];
-        for (int k = 0; k < 3; k++) c[k] = fd->first[k] + i * fd->spacing[k];
-        if (cp->offset)
-            for (int k = 0; k < 3; k++) c[k] += cp->offset[k];
-        if (fd->afloat) c[2] = sc->env.sea_level_z + (fd->density / sc->env.water_density - 0.5) * fd->size[2];
-        ss_frame_pos_from_ned(&s->map, c, ce);
-        for (int j = 0; j < 3; j++) { /* level floe: body axes = world axes; NED edges -> engine axes */
-            f->rf.L[j] = 0.0;
-            for (int k = 0; k < 3; k++) f->rf.L[j] += fabs(s->map.C[k][j]) * fd->size[k];
-        }
-        f->rf.mass = fd->density * fd->size[0] * fd->size[1] * fd->size[2];
+        const RunPlanFloe *pf = &p->floe[i];
+        memcpy(f->rf.L, pf->L, sizeof f->rf.L);
+        f->rf.mass = pf->mass;
         f->body = dBodyCreate(world);
         dMass m;
-        dMassSetBoxTotal(&m, f->rf.mass, f->rf.L[0], f->rf.L[1], f->rf.L[2]);
+        dMassSetBoxTotal(&m, pf->mass, pf->L[0], pf->L[1], pf->L[2]);
         dBodySetMass(f->body, &m);
         for (int k = 0; k < 3; k++) f->rf.I[k] = m.I[k * 4 + k];
-        dBodySetPosition(f->body, ce[0], ce[1], ce[2]);
+        dBodySetPosition(f->body, pf->center[0], pf->center[1], pf->center[2]);
         dBodySetGravityMode(f->body, 0);
-        f->geom = dCreateBox(space, f->rf.L[0], f->rf.L[1], f->rf.L[2]);
+        f->geom = dCreateBox(space, pf->L[0], pf->L[1], pf->L[2]);
         dGeomSetBody(f->geom, f->body);
-        ssFloaterDef d = floater_def(sc, fd->grid);
-        for (int k = 0; k < 3; k++) d.size[k] = f->rf.L[k];
-        d.drag_cd = fd->drag_cd;
-        d.linear_damping = fd->linear_damping;
-        d.angular_damping = fd->angular_damping;
-        f->fl = ss_ode_floater_create(f->body, &d, frame, err);
+        f->fl = ss_ode_floater_create(f->body, &pf->def, frame, err);
         s->n = i + 1;
         if (!f->fl) {
             st = err ? err->status : SS_ERR_INVALID;
@@ -163,27 +135,22 @@ ssStatus ode_scene_create(dWorldID world, dSpaceID space, const OdeSceneCopy *cp
         }
         ssFloaterPose ps;
         ss_ode_floater_pose(f->fl, &ps, NULL);
-        run_floe_start(&f->rf, &ps, s->g);
+        run_floe_start(&f->rf, &ps, p->g);
     }
-    /* buoy */
-    const ssBuoyDef *bd = &sc->scene.buoy;
-    if (bd->enabled) {
+    const RunPlanBuoy *pb = &p->buoy;
+    if (pb->enabled) {
         double hp[3], bp[3];
-        ss_ode_sub_hull_point(sub, bd->hull_point, hp, NULL);
-        for (int k = 0; k < 3; k++) bp[k] = hp[k] + bd->tether_length * s->up[k];
-        s->buoy_mass = bd->mass;
+        ss_ode_sub_hull_point(sub, pb->hull_point, hp, NULL);
+        for (int k = 0; k < 3; k++) bp[k] = hp[k] + pb->tether[k];
         s->buoy = dBodyCreate(world);
         dMass m;
-        dMassSetSphereTotal(&m, bd->mass, bd->radius);
+        dMassSetSphereTotal(&m, pb->mass, pb->radius);
         dBodySetMass(s->buoy, &m);
         dBodySetPosition(s->buoy, bp[0], bp[1], bp[2]);
         dBodySetGravityMode(s->buoy, 0);
-        s->buoy_geom = dCreateSphere(space, bd->radius);
+        s->buoy_geom = dCreateSphere(space, pb->radius);
         dGeomSetBody(s->buoy_geom, s->buoy);
-        ssFloaterDef d = floater_def(sc, bd->grid);
-        d.shape = SS_FLOATER_SPHERE;
-        d.radius = bd->radius;
-        s->buoy_fl = ss_ode_floater_create(s->buoy, &d, frame, err);
+        s->buoy_fl = ss_ode_floater_create(s->buoy, &pb->def, frame, err);
         if (!s->buoy_fl) {
             st = err ? err->status : SS_ERR_INVALID;
             goto fail;
@@ -191,7 +158,7 @@ ssStatus ode_scene_create(dWorldID world, dSpaceID space, const OdeSceneCopy *cp
         s->joint = dJointCreateBall(world, 0);
         dJointAttach(s->joint, ss_ode_sub_body(sub), s->buoy);
         dJointSetFeedback(s->joint, &s->joint_fb);
-        st = ss_ode_sub_attach_joint(sub, s->joint, bd->hull_point, err);
+        st = ss_ode_sub_attach_joint(sub, s->joint, pb->hull_point, err);
         if (st != SS_OK) goto fail;
         s->has_buoy = 1;
     }
@@ -206,8 +173,8 @@ fail:
 
 static void add_weight(const OdeScene *s, dBodyID b, double m)
 {
-    const double w = m * s->g;
-    dBodyAddForce(b, -w * s->up[0], -w * s->up[1], -w * s->up[2]);
+    const double w = m * s->plan.g;
+    dBodyAddForce(b, -w * s->plan.up[0], -w * s->plan.up[1], -w * s->plan.up[2]);
 }
 
 ssStatus ode_scene_prestep(OdeScene *s, double dt, ssError *err)
@@ -220,7 +187,7 @@ ssStatus ode_scene_prestep(OdeScene *s, double dt, ssError *err)
     if (s->has_buoy) {
         ssStatus st = ss_ode_floater_prestep(s->buoy_fl, dt, err);
         if (st != SS_OK) return st;
-        add_weight(s, s->buoy, s->buoy_mass);
+        add_weight(s, s->buoy, s->plan.buoy.mass);
         /* the sub's prestep has pushed the mass (and re-anchored): the hull-side anchor must sit
            on its hull point */
         double hp[3];
@@ -304,8 +271,8 @@ void ode_scene_after_step(OdeScene *s, double dt)
         if (s->fb_floe[k] < 0) continue;
         const dReal *F = s->fb_floe_is2[k] ? s->fb[k].f1 : s->fb[k].f2; /* the hull's side */
         double fe[3] = {F[0], F[1], F[2]};
-        ss_frame_pos_to_ned(&s->map, s->cpos[k], s->last_pf[s->n_last]);
-        ss_frame_vec_to_ned(&s->map, fe, s->last_pf[s->n_last] + 3);
+        ss_frame_pos_to_ned(&s->plan.map, s->cpos[k], s->last_pf[s->n_last]);
+        ss_frame_vec_to_ned(&s->plan.map, fe, s->last_pf[s->n_last] + 3);
         s->n_last++;
     }
     dJointGroupEmpty(s->contacts);
@@ -318,7 +285,7 @@ void ode_scene_after_step(OdeScene *s, double dt)
         ssFloaterPose ps;
         ss_ode_floater_last(f->fl, &L);
         if (ss_ode_floater_pose(f->fl, &ps, NULL) != SS_OK) run_floe_lost(&f->rf);
-        else gain += run_floe_after_step(&f->rf, &ps, &L, s->g, s->sc->env.sea_level_z, dt);
+        else gain += run_floe_after_step(&f->rf, &ps, &L, s->plan.g, s->sc->env.sea_level_z, dt);
     }
     s->st.floes_energy_gain_max = fmax(s->st.floes_energy_gain_max, gain);
     s->st.energy_excess_max = fmax(s->st.energy_excess_max, gain - s->hull_work);
