@@ -25,7 +25,6 @@ typedef struct BFloe {
 struct BulletScene {
     ssBulletWorld *w;
     ssBulletSub *sub;
-    const ssScenario *sc;
     RunScenePlan plan;        /* the scene's bodies in this world (scene_plan.h) */
     int n;
     BFloe floe[SS_MAX_FLOES];
@@ -34,8 +33,6 @@ struct BulletScene {
     ssBulletFloater *buoy_fl;
     ssSceneStats st;
 };
-
-static double dot3(const double *a, const double *b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
 
 
 void bullet_scene_destroy(BulletScene *s)
@@ -71,7 +68,6 @@ ssStatus bullet_scene_create(ssBulletWorld *w, ssBulletSub *sub, const ssScenari
     if (!s) return ss_error_set(err, SS_ERR_NOMEM, "bodies", "out of memory creating the scene bodies");
     s->w = w;
     s->sub = sub;
-    s->sc = sc;
     ssFrameMap map;
     ssStatus st = ss_frame_map_init(&map, frame, sc->env.sea_level_z, err);
     if (st != SS_OK) goto fail;
@@ -131,27 +127,23 @@ ssStatus bullet_scene_after_step(BulletScene *s, double dt, ssError *err)
         ssFloaterPose ps;
         ss_bullet_floater_last(f->fl, &L);
         if (ss_bullet_floater_pose(f->fl, &ps, NULL) != SS_OK) run_floe_lost(&f->rf);
-        else gain += run_floe_after_step(&f->rf, &ps, &L, s->plan.g, s->sc->env.sea_level_z, dt);
+        else gain += run_floe_after_step(&f->rf, &ps, &L, s->plan.g, s->plan.sea_z, dt);
     }
-    s->st.floes_energy_gain_max = fmax(s->st.floes_energy_gain_max, gain);
-    s->st.energy_excess_max = NAN; /* needs the hull's work, not measured in Bullet */
+    run_scene_energy(&s->st, gain, NULL); /* the hull's work is not measured in Bullet */
     double hp[3], hv[3], o[3], vo[3];
     const double zero[3] = {0, 0, 0};
     ss_bullet_sub_hull_point(s->sub, s->plan.buoy.hull_point_e, hp, hv);
     ss_bullet_sub_hull_point(s->sub, zero, o, vo); /* O */
-    s->st.hull_max_speed = fmax(s->st.hull_max_speed, sqrt(dot3(vo, vo)));
+    run_hull_speed(&s->st, vo);
     if (s->has_buoy) {
         ssStatus st = ss_bullet_floater_error(s->buoy_fl, err);
         if (st != SS_OK) return st;
         double pa[3], pb[3], fa[3];
         if ((st = ss_bullet_world_joint_state(s->w, s->joint, pa, pb, fa, err)) != SS_OK) return st;
-        const double d[3] = {pa[0] - pb[0], pa[1] - pb[1], pa[2] - pb[2]};
-        const double e[3] = {pa[0] - hp[0], pa[1] - hp[1], pa[2] - hp[2]};
-        s->st.buoy_joint_error_max = fmax(s->st.buoy_joint_error_max, sqrt(dot3(d, d)));
-        s->st.buoy_anchor_error_max = fmax(s->st.buoy_anchor_error_max, sqrt(dot3(e, e)));
-        s->st.buoy_tension_max = fmax(s->st.buoy_tension_max, sqrt(dot3(fa, fa)));
+        run_buoy_joint(&s->st, pa, pb, fa);
+        run_buoy_anchor(&s->st, pa, hp);
         ssFloaterPose ps;
-        if (ss_bullet_floater_pose(s->buoy_fl, &ps, NULL) == SS_OK) run_buoy_after_step(&s->st, &ps, s->sc->env.sea_level_z);
+        if (ss_bullet_floater_pose(s->buoy_fl, &ps, NULL) == SS_OK) run_buoy_after_step(&s->st, &ps, s->plan.sea_z);
     }
     return SS_OK;
 }

@@ -37,7 +37,6 @@ struct OdeScene {
     ssOdeSub *sub;                /* this copy's (the buoy's hull) */
     ssOdeSub *const *subs;        /* every copy's: the hulls the bodies may meet */
     int n_subs;
-    const ssScenario *sc;
     RunScenePlan plan;            /* the scene's bodies in this world (scene_plan.h) */
     ssOdeDef def;
     int n;
@@ -62,8 +61,6 @@ struct OdeScene {
     ssSceneStats st;
     double hull_work;
 };
-
-static double dot3(const double *a, const double *b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
 
 static int floe_of_geom(const OdeScene *s, dGeomID g)
 {
@@ -105,7 +102,6 @@ ssStatus ode_scene_create(dWorldID world, dSpaceID space, const OdeSceneCopy *cp
     s->sub = sub;
     s->subs = cp->subs;
     s->n_subs = cp->n_subs;
-    s->sc = sc;
     s->def = ss_default_ode_def();
     ssFrameMap map;
     ssStatus st = ss_frame_map_init(&map, frame, sc->env.sea_level_z, err);
@@ -192,10 +188,9 @@ ssStatus ode_scene_prestep(OdeScene *s, double dt, ssError *err)
            on its hull point */
         double hp[3];
         dVector3 a1;
-        ss_ode_sub_hull_point(s->sub, s->sc->scene.buoy.hull_point, hp, NULL);
+        ss_ode_sub_hull_point(s->sub, s->plan.buoy.hull_point, hp, NULL);
         dJointGetBallAnchor(s->joint, a1);
-        const double d[3] = {a1[0] - hp[0], a1[1] - hp[1], a1[2] - hp[2]};
-        s->st.buoy_anchor_error_max = fmax(s->st.buoy_anchor_error_max, sqrt(dot3(d, d)));
+        run_buoy_anchor(&s->st, a1, hp);
     }
     return SS_OK;
 }
@@ -285,25 +280,18 @@ void ode_scene_after_step(OdeScene *s, double dt)
         ssFloaterPose ps;
         ss_ode_floater_last(f->fl, &L);
         if (ss_ode_floater_pose(f->fl, &ps, NULL) != SS_OK) run_floe_lost(&f->rf);
-        else gain += run_floe_after_step(&f->rf, &ps, &L, s->plan.g, s->sc->env.sea_level_z, dt);
+        else gain += run_floe_after_step(&f->rf, &ps, &L, s->plan.g, s->plan.sea_z, dt);
     }
-    s->st.floes_energy_gain_max = fmax(s->st.floes_energy_gain_max, gain);
-    s->st.energy_excess_max = fmax(s->st.energy_excess_max, gain - s->hull_work);
-    s->st.hull_work = s->hull_work;
-    /* hull speed */
-    const dReal *hv = dBodyGetLinearVel(ss_ode_sub_body(s->sub));
-    s->st.hull_max_speed = fmax(s->st.hull_max_speed, sqrt(hv[0] * hv[0] + hv[1] * hv[1] + hv[2] * hv[2]));
+    run_scene_energy(&s->st, gain, &s->hull_work);
+    run_hull_speed(&s->st, dBodyGetLinearVel(ss_ode_sub_body(s->sub)));
     /* buoy */
     if (s->has_buoy) {
         dVector3 a1, a2;
         dJointGetBallAnchor(s->joint, a1);
         dJointGetBallAnchor2(s->joint, a2);
-        const double d[3] = {a1[0] - a2[0], a1[1] - a2[1], a1[2] - a2[2]};
-        s->st.buoy_joint_error_max = fmax(s->st.buoy_joint_error_max, sqrt(dot3(d, d)));
-        const dReal *F = s->joint_fb.f1;
-        s->st.buoy_tension_max = fmax(s->st.buoy_tension_max, sqrt(F[0] * F[0] + F[1] * F[1] + F[2] * F[2]));
+        run_buoy_joint(&s->st, a1, a2, s->joint_fb.f1);
         ssFloaterPose ps;
-        if (ss_ode_floater_pose(s->buoy_fl, &ps, NULL) == SS_OK) run_buoy_after_step(&s->st, &ps, s->sc->env.sea_level_z);
+        if (ss_ode_floater_pose(s->buoy_fl, &ps, NULL) == SS_OK) run_buoy_after_step(&s->st, &ps, s->plan.sea_z);
     }
 }
 

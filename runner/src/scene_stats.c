@@ -55,6 +55,35 @@ void run_buoy_after_step(ssSceneStats *st, const ssFloaterPose *ps, double sea_z
     st->buoy_max_speed = fmax(st->buoy_max_speed, sqrt(dot3(ps->velocity, ps->velocity)));
 }
 
+void run_scene_energy(ssSceneStats *st, double gain, const double *hull_work)
+{
+    st->floes_energy_gain_max = fmax(st->floes_energy_gain_max, gain);
+    if (!hull_work) {
+        st->energy_excess_max = NAN;
+        return;
+    }
+    st->energy_excess_max = fmax(st->energy_excess_max, gain - *hull_work);
+    st->hull_work = *hull_work;
+}
+
+void run_hull_speed(ssSceneStats *st, const double v[3])
+{
+    st->hull_max_speed = fmax(st->hull_max_speed, sqrt(dot3(v, v)));
+}
+
+void run_buoy_anchor(ssSceneStats *st, const double a[3], const double hp[3])
+{
+    const double d[3] = {a[0] - hp[0], a[1] - hp[1], a[2] - hp[2]};
+    st->buoy_anchor_error_max = fmax(st->buoy_anchor_error_max, sqrt(dot3(d, d)));
+}
+
+void run_buoy_joint(ssSceneStats *st, const double a1[3], const double a2[3], const double F[3])
+{
+    const double d[3] = {a1[0] - a2[0], a1[1] - a2[1], a1[2] - a2[2]};
+    st->buoy_joint_error_max = fmax(st->buoy_joint_error_max, sqrt(dot3(d, d)));
+    st->buoy_tension_max = fmax(st->buoy_tension_max, sqrt(dot3(F, F)));
+}
+
 int run_scene_bodies(RunFloaterPose pose, const void *const *floes, int n, const void *buoy, ssBodyPose *out, int max)
 {
     int k = 0;

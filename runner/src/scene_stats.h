@@ -32,6 +32,18 @@ void run_floe_lost(RunFloe *f);
 /* The buoy's depth below sea_z and top speed. */
 void run_buoy_after_step(ssSceneStats *st, const ssFloaterPose *ps, double sea_z);
 
+/* The floes' energy gain E - E0 summed after a step and the hull's work on them so far (J; NULL:
+ * not measured, energy_excess_max is then NaN). */
+void run_scene_energy(ssSceneStats *st, double gain, const double *hull_work);
+/* The hull's velocity (engine world, m/s): hull_max_speed. */
+void run_hull_speed(ssSceneStats *st, const double v[3]);
+/* The tether's hull-side anchor a against where its hull point is, hp (engine world, m):
+ * buoy_anchor_error_max. */
+void run_buoy_anchor(ssSceneStats *st, const double a[3], const double hp[3]);
+/* The tether's two anchors (engine world, m) and its force on one body (N): buoy_joint_error_max,
+ * buoy_tension_max. */
+void run_buoy_joint(ssSceneStats *st, const double a1[3], const double a2[3], const double F[3]);
+
 /* An engine's floater pose (the backends' adapters to ss_ode_floater_pose, ss_bullet_floater_pose). */
 typedef ssStatus (*RunFloaterPose)(const void *floater, ssFloaterPose *out);
 /* The poses of n floes and the buoy (NULL: none), NED, at most max; returns how many. */
