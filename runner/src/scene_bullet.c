@@ -6,7 +6,9 @@
  * own gravity (ss_bullet_body_set_gravity). Energies as in the ODE backend (scene_ode.c, scene_stats.c):
  * E = kinetic - m g z + U_b, U_b minus the buoyancy's work along the path. The hull's work on the
  * floes is not measured here (hull_work = -1): Bullet's manifolds give impulses per pair only
- * after the fact. */
+ * after the fact. Where each body goes, its edges, mass and floater tuning come from the scene plan
+ * (scene_plan.h); the Bullet bodies, their floater shapes (from the bodies) and the joint are this
+ * file's. */
 #include "scene_bullet.h"
 #include "obstacles.h"
 #include "scene_plan.h"

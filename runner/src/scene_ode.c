@@ -10,7 +10,10 @@
  * Energy bookkeeping per floe (NED): E = 1/2 m v^2 + 1/2 w.I w - m g z + U_b, with U_b the
  * hydrostatic potential accumulated as minus the work of the buoyancy (force at the submerged
  * centroid) along the path. Drag only removes energy; the hull's contact forces do work W (the
- * integral of F.v + T.w on the floes). */
+ * integral of F.v + T.w on the floes).
+ *
+ * Where each body goes, its edges, mass and floater def come from the scene plan (scene_plan.h);
+ * the ODE masses, geoms, the ball joint and the contacts are this file's. */
 #include "scene_ode.h"
 #include "obstacles.h"
 #include "scene_plan.h"
