@@ -7,7 +7,7 @@
  * its track where it surfaces (16 m north), one beside it (2 m east of that), so every boat
  * surfaces under a floe and may shove it into its neighbour; 16 copies of boat and floes on a
  * 4 x 4 grid 25 m apart (north and east), in one world; boats never meet each other. dt = 1 ms,
- * each step ss_run_engine_step. Times (ss_run_engine_times, ss_run_engine_phase_times): the whole
+ * the runner's step loop (ss_runner_loop, the one every run takes) with an observer. Times (ss_run_engine_times, ss_run_engine_phase_times): the whole
  * step, the subs' adapter (prestep / substep work incl. the load path), the load path alone, the
  * floaters, and the engine's collision and solver. Target: >= 5x real time. */
 #include "bench.h"
@@ -17,7 +17,6 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "subsim/profile.h"
 #include "subsim/runner.h"
 #include "subsim/sim.h"
 
@@ -38,10 +37,14 @@ typedef struct SceneResult {
     double max_floe_speed;
 } SceneResult;
 
-/* the default boat with its two floes: 16 m north of its start on its track, and 2 m east of it */
-static ssScenario bench_scenario(void)
+/* the default boat with its two floes: 16 m north of its start on its track, and 2 m east of it;
+ * `duration` s at DT, run to the end (no stop at the surface) */
+static ssScenario bench_scenario(double duration)
 {
     ssScenario sc = ss_default_scenario();
+    sc.run.dt = DT;
+    sc.run.duration = duration;
+    sc.run.stop_on_surface = 0;
     ssFloesDef *f = &sc.scene.floes;
     f->count = FLOES_PER_SUB;
     f->size[0] = f->size[1] = 1.2;
@@ -57,27 +60,36 @@ static ssScenario bench_scenario(void)
     return sc;
 }
 
-/* Steps e for n steps of DT; the subs' shallowest depths (every 100 steps) and the results. */
-static ssStatus run_steps(ssRunEngine *e, const ssScenario *sc, long n, SceneResult *r, ssError *err)
-{
+/* The runner's step loop (ss_runner_loop) with one observer: every 100 steps the copies'
+ * shallowest depths; at the end the timings and the copies' results. */
+typedef struct Watch {
     double min_depth[N_SUBS];
-    for (int k = 0; k < N_SUBS; k++) min_depth[k] = INFINITY;
-    ssStatus st = SS_OK;
-    const double t0 = ss_profile_now();
-    long i = 0;
-    for (; i < n && st == SS_OK; i++) {
-        st = ss_run_engine_step(e, DT, err);
-        if (i % 100 == 99)
-            for (int k = 0; k < N_SUBS; k++) min_depth[k] = fmin(min_depth[k], ss_run_engine_copy_state(e, k)[2]);
-    }
-    r->wall = ss_profile_now() - t0;
-    r->steps = i;
-    r->sim = (double)i * DT;
+} Watch;
+
+static int on_step(void *user, const ssRunFrame *f, ssError *err)
+{
+    (void)err;
+    Watch *w = user;
+    if (f->step % 100 == 0)
+        for (int k = 0; k < N_SUBS; k++) w->min_depth[k] = fmin(w->min_depth[k], ss_run_engine_copy_state(f->engine, k)[2]);
+    return 0;
+}
+
+static ssStatus run_steps(ssRunEngine *e, const ssScenario *sc, SceneResult *r, ssError *err)
+{
+    Watch w;
+    for (int k = 0; k < N_SUBS; k++) w.min_depth[k] = INFINITY;
+    const ssRunObserver obs = {&w, NULL, NULL, on_step, NULL};
+    ssRunSummary sum;
+    const ssStatus st = ss_runner_loop(e, sc, NULL, &obs, 1, &sum, err);
+    r->wall = sum.wall_time;
+    r->steps = sum.steps;
+    r->sim = sum.sim_time;
     ss_run_engine_times(e, &r->adapter, &r->model);
     ss_run_engine_phase_times(e, &r->ph);
     for (int k = 0; k < N_SUBS; k++) {
         if (ss_run_engine_copy_state(e, k)[2] <= sc->run.surfaced_depth) r->surfaced++;
-        r->min_depth_mean += min_depth[k] / N_SUBS;
+        r->min_depth_mean += w.min_depth[k] / N_SUBS;
         ssSceneStats ss;
         ss_run_engine_copy_scene(e, k, &ss);
         for (int j = 0; j < ss.n_floes; j++) r->max_floe_speed = fmax(r->max_floe_speed, ss.floes[j].max_speed);
@@ -139,7 +151,7 @@ int ss_bench_scene(const char *engine, double duration, int json)
                 b ? "has no contact" : "is not available in this build", ss_run_backend_names());
         return 2;
     }
-    ssScenario sc = bench_scenario();
+    ssScenario sc = bench_scenario(duration);
     ssError err = {0};
     ssModel *m = ss_model_create(&sc, &err);
     ssRunEngineOptions o = ss_default_run_engine_options();
@@ -150,7 +162,7 @@ int ss_bench_scene(const char *engine, double duration, int json)
     ssRunEngine *e = m ? ss_run_engine_create(b, m, &o, &err) : NULL;
     SceneResult r;
     memset(&r, 0, sizeof r);
-    const ssStatus st = e ? run_steps(e, &sc, (long)ceil(duration / DT - 1e-9), &r, &err) : SS_ERR_INVALID;
+    const ssStatus st = e ? run_steps(e, &sc, &r, &err) : SS_ERR_INVALID;
     ss_run_engine_destroy(e);
     ss_model_destroy(m);
     if (st != SS_OK) {
