@@ -53,17 +53,19 @@ int main(int argc, char **argv)
         fprintf(stderr, "submarine: %s\n", err.message);
         return 1;
     }
+    /* the sub API every engine has (state, time, loads, ...: subsim/adapter_core.h) */
+    ssAdapterCore *core = ss_bullet_sub_core(sub);
 
     /* 3. Your loop: plain stepSimulation; subsim works inside every internal substep. */
     long frames = (long)(seconds / dt);
     for (long i = 0; i <= frames; i++) {
         if (i % 240 == 0) {
             double x[SS_MAX_STATE], rpy[3], crate[3];
-            ss_adapter_core_state(ss_bullet_sub_core(sub), x, NULL);
+            ss_adapter_core_state(core, x, NULL);
             ss_quat_to_euler(x + 3, rpy);
             ss_bullet_world_body_position(w, crates[0], crate, &err);
             printf("t = %5.1f s  depth %7.3f m  pitch %7.2f deg  speed %5.2f m/s  (crate 1 at z = %.2f m)\n",
-                   ss_adapter_core_time(ss_bullet_sub_core(sub)), x[2], rpy[1] * 180.0 / 3.14159265358979, x[7], crate[2]);
+                   ss_adapter_core_time(core), x[2], rpy[1] * 180.0 / 3.14159265358979, x[7], crate[2]);
         }
         ss_bullet_world_step(w, dt, 10, fixed_dt, NULL, &err);
         if (ss_bullet_sub_error(sub, &err) != SS_OK) {   /* errors inside a substep are kept */

@@ -77,6 +77,8 @@ int main(int argc, char **argv)
         fprintf(stderr, "submarine: %s\n", err.message);
         return 1;
     }
+    /* the sub API every engine has (state, time, loads, ...: subsim/adapter_core.h) */
+    ssAdapterCore *core = ss_ode_sub_core(sub);
 
     /* 3. Your loop: subsim's prestep, then your collisions, then dWorldStep. */
     Scene scene = {world, contacts};
@@ -84,9 +86,9 @@ int main(int argc, char **argv)
     for (long i = 0; i <= steps; i++) {
         if (i % 1000 == 0) {
             double x[SS_MAX_STATE], rpy[3];
-            ss_adapter_core_state(ss_ode_sub_core(sub), x, NULL);
+            ss_adapter_core_state(core, x, NULL);
             ss_quat_to_euler(x + 3, rpy);
-            printf("t = %5.1f s  depth %7.3f m  pitch %7.2f deg  speed %5.2f m/s\n", ss_adapter_core_time(ss_ode_sub_core(sub)), x[2],
+            printf("t = %5.1f s  depth %7.3f m  pitch %7.2f deg  speed %5.2f m/s\n", ss_adapter_core_time(core), x[2],
                    rpy[1] * 180.0 / 3.14159265358979, x[7]);
         }
         if (ss_ode_sub_prestep(sub, dt, &err) != SS_OK) {   /* loads + mass properties */

@@ -8,7 +8,10 @@
  *     ssModel *model = ss_model_create(&scenario, &err);
  *     ssBulletDef def = ss_default_bullet_def();                      (z up, sea at z = 0)
  *     ssBulletSub *sub = ss_bullet_sub_create(ss_bullet_world_handle(bw), model, &def, &err);
- *     for (;;) { ss_bullet_world_step(bw, dt, max_substeps, fixed_dt, NULL, &err);  ss_adapter_core_state(ss_bullet_sub_core(...)); }
+ *     for (;;) {
+ *         ss_bullet_world_step(bw, dt, max_substeps, fixed_dt, NULL, &err);
+ *         ss_adapter_core_state(ss_bullet_sub_core(sub), x, &err);  (sim.h's state; subsim/adapter_core.h)
+ *     }
  *     ss_bullet_sub_destroy(sub);  ss_bullet_world_destroy(bw);  ss_model_destroy(model);
  *
  * Every internal substep (Bullet's pre-tick callback; stepSimulation applies gravity once per

@@ -14,7 +14,7 @@
  *     for (;;) {
  *         if (ss_ode_sub_prestep(sub, dt, &err) != SS_OK) break;   (loads + mass push)
  *         dSpaceCollide(space, ...);  dWorldStep(world, dt);  dJointGroupEmpty(contacts);
- *         ss_adapter_core_state(ss_ode_sub_core(sub), x, &err);                            (sim.h's state layout)
+ *         ss_adapter_core_state(ss_ode_sub_core(sub), x, &err);  (sim.h's state; subsim/adapter_core.h)
  *     }
  *     ss_ode_sub_destroy(sub);  ss_model_destroy(model);  dSpaceDestroy(space); ...
  *
