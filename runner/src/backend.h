@@ -50,8 +50,10 @@ int ss_run_ode_quickstep_iterations(const char *integrator);
 int ss_run_bullet_substeps(const char *integrator);
 /* Copy k's NED offset from the scenario's positions (ssRunEngineOptions.copies; [2] = 0). */
 void ss_run_copy_offset(const ssRunEngineOptions *o, int k, double off_ned[3]);
-/* Copy k's start: adds its offset to the state x (NED position) and returns 1; copy 0: x as it
- * is, returns 0 (the sub stays as built). */
-int ss_run_copy_place(const ssRunEngineOptions *o, int k, double *x);
+/* Copy k's start on the sub's core c: its state into x, and for k > 0 moved by the copy's offset
+ * (NED position) and put back into the body; copy 0 stays as built. */
+ssStatus ss_run_copy_start(const ssRunEngineOptions *o, int k, ssAdapterCore *c, double *x, ssError *err);
+/* The runner's wall clock (CLOCK_MONOTONIC), s: the loop's and the model build's timing. */
+double ss_run_now(void);
 
 #endif

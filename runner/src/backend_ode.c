@@ -192,8 +192,7 @@ static void *create(const ssModel *model, const ssRunEngineOptions *o, ssError *
     ssStatus st = SS_OK;
     for (int k = 0; k < r->n_copies && st == SS_OK; k++) {
         r->sub[k] = ss_ode_sub_create(r->world, r->space, model, &def, err);
-        st = r->sub[k] ? ss_adapter_core_state(ss_ode_sub_core(r->sub[k]), r->x[k], err) : SS_ERR_INVALID;
-        if (st == SS_OK && ss_run_copy_place(o, k, r->x[k])) st = ss_adapter_core_set_state(ss_ode_sub_core(r->sub[k]), r->x[k], err);
+        st = r->sub[k] ? ss_run_copy_start(o, k, ss_ode_sub_core(r->sub[k]), r->x[k], err) : SS_ERR_INVALID;
     }
     if (st == SS_OK) st = setup_obstacles(r, sc, &def, err);
     for (int k = 0; k < r->n_copies && st == SS_OK; k++) {

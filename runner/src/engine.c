@@ -167,13 +167,14 @@ void ss_run_copy_offset(const ssRunEngineOptions *o, int k, double off_ned[3])
     off_ned[2] = 0.0;
 }
 
-int ss_run_copy_place(const ssRunEngineOptions *o, int k, double *x)
+ssStatus ss_run_copy_start(const ssRunEngineOptions *o, int k, ssAdapterCore *c, double *x, ssError *err)
 {
-    if (k == 0) return 0;
+    ssStatus st = ss_adapter_core_state(c, x, err);
+    if (st != SS_OK || k == 0) return st;
     double off[3];
     ss_run_copy_offset(o, k, off);
     for (int i = 0; i < 3; i++) x[i] += off[i];
-    return 1;
+    return ss_adapter_core_set_state(c, x, err);
 }
 
 ssRunEngine *ss_run_engine_create(const ssRunBackend *b, const ssModel *model, const ssRunEngineOptions *opt,

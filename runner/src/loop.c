@@ -12,7 +12,7 @@
 
 #define RAD2DEG (180.0 / 3.14159265358979323846)
 
-static double now_s(void)
+double ss_run_now(void)
 {
     struct timespec ts;
     clock_gettime(CLOCK_MONOTONIC, &ts);
@@ -168,7 +168,7 @@ static void progress_line(const ssRunOptions *opt, const ssScenario *sc, double 
                           double *last)
 {
     if (!opt || !opt->progress) return;
-    const double w = now_s();
+    const double w = ss_run_now();
     if (w - *last <= 0.25) return;
     *last = w;
     double rpy[3];
@@ -235,7 +235,7 @@ ssStatus ss_runner_loop(ssRunEngine *e, const ssScenario *sc, const ssRunOptions
     double x_good[SS_MAX_STATE];
     ssContactNow cn;
     memset(&cn, 0, sizeof cn);
-    double t0 = now_s(), last_progress = t0, surfaced_at = NAN;
+    double t0 = ss_run_now(), last_progress = t0, surfaced_at = NAN;
     ssStatus st = SS_OK;
     ssRunFrame f = {0, ss_run_engine_time(e), ss_run_engine_state(e), NULL, contact ? &cn : NULL, e};
     int nr = notify(obs, n_obs, 0, &f, err);
@@ -306,7 +306,7 @@ ssStatus ss_runner_loop(ssRunEngine *e, const ssScenario *sc, const ssRunOptions
         }
         progress_line(opt, sc, t1, ss_run_engine_state(e), t0, &last_progress);
     }
-    s->wall_time = now_s() - t0;
+    s->wall_time = ss_run_now() - t0;
     if (opt && opt->progress) fputs("\r\033[K", stderr);
     return finish(e, sc, obs, n_obs, s, &im, st, err);
 }

@@ -7,7 +7,6 @@
 #include <stdio.h>
 #include <string.h>
 
-#include <time.h>
 
 #include "backend.h"
 #include "subsim_io/plots.h"
@@ -265,13 +264,6 @@ abort:
 
 /* ---- before the first step: the output size, the model build, the guard ---- */
 
-static double now_s(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
 /* The model build's progress line once it takes over 1 s (a terminal: a live line; else one
  * notice line when asked for). */
 typedef struct BuildProgress {
@@ -282,7 +274,7 @@ typedef struct BuildProgress {
 static void on_build_progress(void *user, const char *part, double fraction)
 {
     BuildProgress *p = user;
-    double now = now_s();
+    double now = ss_run_now();
     if (now - p->t0 < 1.0) return;
     if (p->tty) {
         if (now - p->last >= 0.25 || fraction >= 1.0) {
@@ -319,7 +311,7 @@ static ssStatus build_model(const ssScenario *sc, const ssRunOptions *opt, const
                             ssModel **model, ssError *err)
 {
     ssError e = {0};
-    BuildProgress bp = {now_s(), 0.0, opt->progress, opt->build_notice, 0};
+    BuildProgress bp = {ss_run_now(), 0.0, opt->progress, opt->build_notice, 0};
     const ssBuildOptions bo = {opt->stop, on_build_progress, &bp};
     ssModel *m = ss_model_create_with(sc, &bo, &e);
     if (bp.shown && bp.tty) fputs("\r\033[K", stderr);
